@@ -1,0 +1,97 @@
+#include "io/calibration_file.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace cylhon {
+namespace {
+
+cv::Mat ReadMatrix(const cv::FileNode& node, const std::string& where, int rows, int cols) {
+  if (node.empty()) throw Error(where + " is missing");
+  cv::Mat matrix;
+  try {
+    node >> matrix;
+  } catch (const cv::Exception&) {
+    throw Error(where + " is not a matrix");
+  }
+  if (matrix.rows != rows || matrix.cols != cols) {
+    throw Error(where + " must be " + std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
+                std::to_string(matrix.rows) + "x" + std::to_string(matrix.cols));
+  }
+  matrix.convertTo(matrix, CV_64F);
+  return matrix;
+}
+
+int ReadPositiveInt(const cv::FileNode& node, const std::string& where) {
+  if (node.empty() || !node.isInt()) throw Error(where + " is missing or not an integer");
+  const int value = static_cast<int>(node);
+  if (value <= 0) throw Error(where + " must be positive");
+  return value;
+}
+
+}  // namespace
+
+Calibration ReadCalibration(const std::string& path) {
+  cv::FileStorage storage;
+  try {
+    if (!storage.open(path, cv::FileStorage::READ)) throw Error(path + ": cannot open calibration file");
+  } catch (const cv::Exception& error) {
+    throw Error(path + ": not a calibration YAML file (" + std::string(error.err) + ")");
+  }
+  Calibration calibration;
+  for (int index = 1;; ++index) {
+    const std::string name = "kinect" + std::to_string(index);
+    const cv::FileNode node = storage[name];
+    if (node.empty()) break;
+    const std::string where = path + ": " + name;
+    KinectCalibration kinect;
+    Eigen::Matrix3d K;
+    cv::cv2eigen(ReadMatrix(node["K"], where + ".K", 3, 3), K);
+    kinect.intrinsics = Intrinsics::FromK(K, ReadPositiveInt(node["width"], where + ".width"),
+                                          ReadPositiveInt(node["height"], where + ".height"));
+    if (!(K(0, 0) > 0 && K(1, 1) > 0)) throw Error(where + ".K: focal lengths must be positive");
+    Eigen::Matrix4d world_from_kinect;
+    cv::cv2eigen(ReadMatrix(node["world_from_kinect"], where + ".world_from_kinect", 4, 4),
+                 world_from_kinect);
+    kinect.world_from_kinect = Rigid3::FromMatrix(world_from_kinect, where + ".world_from_kinect");
+    calibration.kinects.push_back(kinect);
+  }
+  if (calibration.kinects.empty()) throw Error(path + ": no node 'kinect1' (expected kinect1, kinect2, ...)");
+  const cv::FileNode provenance = storage["provenance"];
+  if (!provenance.empty() && provenance.isString()) calibration.provenance = provenance.string();
+  return calibration;
+}
+
+void WriteCalibration(const std::string& path, const Calibration& calibration) {
+  AtomicOutput output(path);
+  {
+    // The temporary name must keep the .yml ending so that OpenCV writes YAML.
+    cv::FileStorage storage(output.temp_path(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!storage.isOpened()) throw Error(path + ": cannot write calibration file");
+    for (size_t i = 0; i < calibration.kinects.size(); ++i) {
+      const KinectCalibration& kinect = calibration.kinects[i];
+      cv::Mat K, world_from_kinect;
+      cv::eigen2cv(kinect.intrinsics.K(), K);
+      cv::eigen2cv(kinect.world_from_kinect.ToMatrix(), world_from_kinect);
+      storage << "kinect" + std::to_string(i + 1) << "{";
+      storage << "K" << K << "width" << kinect.intrinsics.width << "height" << kinect.intrinsics.height;
+      storage << "world_from_kinect" << world_from_kinect;
+      storage << "}";
+    }
+    storage << "provenance" << calibration.provenance;
+    storage.release();
+  }
+  output.Commit();
+}
+
+void CheckKinectCount(const Calibration& calibration, int expected_count, const std::string& path) {
+  if (static_cast<int>(calibration.kinects.size()) != expected_count) {
+    throw Error(path + ": calibration has " + std::to_string(calibration.kinects.size()) +
+                " Kinects, the recording has " + std::to_string(expected_count));
+  }
+}
+
+}  // namespace cylhon
