@@ -1,0 +1,149 @@
+// cylhon info FILE_OR_DIR: what a recording folder or a cylhon .h5 store holds. Reads the whole store
+// through the same readers the stages use, so a bad file is refused here exactly as it would be there.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "cli/command.h"
+#include "core/error.h"
+#include "io/calibration_file.h"
+#include "io/recording.h"
+#include "io/stores.h"
+
+namespace cylhon::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void PrintAttributes(const StoreAttributes& attributes) {
+  for (const auto& [key, value] : attributes) {
+    std::string shown = value;
+    const auto newline = shown.find('\n');
+    const bool multi_line = newline != std::string::npos && newline + 1 < shown.size();
+    if (newline != std::string::npos) shown = shown.substr(0, newline);
+    if (shown.size() > 90) shown = shown.substr(0, 87) + "...";
+    std::printf("  %-24s %s%s\n", key.c_str(), shown.c_str(), multi_line ? " ..." : "");
+  }
+}
+
+std::string LabelName(int label) { return label == 1 ? "human" : label == 0 ? "object" : "remnant"; }
+
+void InfoCandidates(const std::string& path) {
+  const CandidateSet set = ReadCandidates(path);
+  std::map<int, int> by_view;
+  std::map<std::string, int> by_label;
+  std::set<std::string> samples, subjects;
+  size_t points = 0, empty = 0;
+  for (const auto& candidate : set.candidates) {
+    ++by_view[candidate.view];
+    if (candidate.view == -1) ++by_label[LabelName(candidate.label)];
+    samples.insert(candidate.sample_id);
+    if (!candidate.subject.empty()) subjects.insert(candidate.subject);
+    points += candidate.points_in_world.size();
+    empty += candidate.points_in_world.empty();
+  }
+  std::printf("%s: candidates store, %zu clouds, %zu points, %zu frames, %zu subjects/assets\n",
+              path.c_str(), set.candidates.size(), points, samples.size(), subjects.size());
+  for (const auto& [view, count] : by_view) {
+    std::printf("  view %-3s %d clouds\n", view == -1 ? "CPC" : std::to_string(view).c_str(), count);
+  }
+  for (const auto& [label, count] : by_label) std::printf("  CPC %-8s %d\n", label.c_str(), count);
+  if (empty) std::printf("  %zu empty clouds\n", empty);
+  PrintAttributes(set.attributes);
+}
+
+void InfoDescriptors(const std::string& path) {
+  const DescriptorSet set = ReadDescriptors(path);
+  std::map<std::string, int> by_label;
+  std::set<float> hypotheses;
+  std::set<int> views;
+  size_t true_front = 0;
+  for (size_t row = 0; row < set.rows(); ++row) {
+    ++by_label[LabelName(set.label[row])];
+    true_front += set.true_front[row];
+    if (!set.true_front[row]) hypotheses.insert(set.hypothesis_deg[row]);
+    views.insert(set.view[row]);
+  }
+  std::printf("%s: descriptors store, %zu rows x D = %d, %zu hypotheses, %zu true-front rows, %zu views\n",
+              path.c_str(), set.rows(), set.dimension, hypotheses.size(), true_front, views.size());
+  for (const auto& [label, count] : by_label) std::printf("  %-8s %d rows\n", label.c_str(), count);
+  PrintAttributes(set.attributes);
+}
+
+void InfoRecording(const std::string& dir) {
+  const RecordingInfo info = ReadRecordingInfo(dir);
+  std::printf("%s: recording, %d Kinects %dx%d @ %d fps, %zu sessions, ONI %s, PCD %s\n", dir.c_str(),
+              info.kinect_count, info.width, info.height, info.fps, info.sessions.size(),
+              info.has_oni ? "yes" : "no", info.has_pcd ? "yes" : "no");
+  std::printf("  provenance: %s\n", info.provenance.c_str());
+  const std::string initial = dir + "/calibration_initial.yml";
+  const Calibration calibration = ReadCalibration(initial);
+  CheckKinectCount(calibration, info.kinect_count, initial);
+  std::printf("  calibration_initial.yml: %zu Kinects\n", calibration.kinects.size());
+  for (const char* optional : {"calibration.yml", "ground_truth.yml"}) {
+    if (fs::exists(dir + "/" + optional)) std::printf("  %s present\n", optional);
+  }
+  int missing = 0;
+  for (const auto& session : info.sessions) {
+    for (int kinect = 1; kinect <= info.kinect_count; ++kinect) {
+      if (info.has_oni && !fs::exists(SessionOniPath(dir, session, kinect))) {
+        if (missing++ < 5) std::printf("  missing %s\n", SessionOniPath(dir, session, kinect).c_str());
+      }
+    }
+  }
+  if (info.has_calibration_target) {
+    for (int kinect = 1; kinect <= info.kinect_count; ++kinect) {
+      if (!fs::exists(CalibrationOniPath(dir, kinect))) {
+        if (missing++ < 5) std::printf("  missing %s\n", CalibrationOniPath(dir, kinect).c_str());
+      }
+    }
+  }
+  const auto labels = ReadLabels(dir + "/labels.csv");
+  std::map<std::string, std::map<std::string, int>> counts;
+  std::map<std::string, std::set<std::string>> subjects;
+  for (const auto& label : labels) {
+    ++counts[label.split][label.label_class];
+    subjects[label.split].insert(label.subject);
+  }
+  std::printf("  labels.csv: %zu frames\n", labels.size());
+  for (const auto& [split, by_class] : counts) {
+    std::printf("    %-10s", split.c_str());
+    for (const auto& [label_class, count] : by_class) std::printf(" %s %d", label_class.c_str(), count);
+    std::printf("  (%zu subjects/assets)\n", subjects[split].size());
+  }
+  if (missing) throw Error(dir + ": " + std::to_string(missing) + " recording files are missing");
+}
+
+int RunInfo(const CommandContext& context) {
+  const std::string path = RequiredArg(context, "path");
+  if (!fs::exists(path)) throw Error(path + ": no such file or folder");
+  if (fs::is_directory(path)) {
+    InfoRecording(path);
+    return 0;
+  }
+  const std::string kind = StoreKind(path);
+  if (kind == "candidates") {
+    InfoCandidates(path);
+  } else if (kind == "descriptors") {
+    InfoDescriptors(path);
+  } else if (kind.empty()) {
+    throw Error(path + ": an HDF5 file, but not a cylhon store (no cylhon_store attribute)");
+  } else {
+    std::printf("%s: %s store\n", path.c_str(), kind.c_str());
+    PrintAttributes(ReadStoreAttributes(path));
+  }
+  return 0;
+}
+
+const bool kRegistered = RegisterCommand(
+    {"info", "what a recording folder or a cylhon .h5 store holds (refuses bad files)",
+     "cylhon info FILE_OR_DIR",
+     [](po::options_description& options) {
+       options.add_options()("path", po::value<std::string>(), "a recording folder or a .h5 store");
+     },
+     {"path"}, false, RunInfo});
+
+}  // namespace
+}  // namespace cylhon::cli

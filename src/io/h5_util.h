@@ -1,0 +1,43 @@
+// Small helpers over the HDF5 C++ API shared by the stores (src/io/stores.cpp, the scores store).
+// Include only from .cpp files: it pulls H5Cpp.h.
+#pragma once
+
+#include <H5Cpp.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/stores.h"
+
+namespace cylhon::h5 {
+
+/// \brief Creation properties that leave out modification times, so the same data gives the same bytes.
+H5::DSetCreatPropList NoTimes();
+H5::FileCreatPropList FileNoTimes();
+
+/// \brief Creates a file for writing (truncating); errors name `path`.
+H5::H5File Create(const std::string& path);
+/// \brief Opens an existing HDF5 file read-only; errors name `path`.
+H5::H5File Open(const std::string& path);
+
+void WriteFloat(H5::Group& group, const std::string& name, const std::vector<float>& values,
+                const std::vector<hsize_t>& dims, bool compress = false);
+void WriteInt8(H5::Group& group, const std::string& name, const std::vector<int8_t>& values);
+void WriteInt64(H5::Group& group, const std::string& name, const std::vector<int64_t>& values);
+void WriteStrings(H5::Group& group, const std::string& name, const std::vector<std::string>& values);
+void WriteAttributes(H5::Group& group, const StoreAttributes& attributes);
+
+/// \brief Readers check the dataset exists, its type class and rank, and return dims in `dims`.
+std::vector<float> ReadFloat(const H5::Group& group, const std::string& path, const std::string& name,
+                             std::vector<hsize_t>* dims);
+std::vector<int8_t> ReadInt8(const H5::Group& group, const std::string& path, const std::string& name);
+std::vector<int64_t> ReadInt64(const H5::Group& group, const std::string& path, const std::string& name);
+std::vector<std::string> ReadStrings(const H5::Group& group, const std::string& path,
+                                     const std::string& name);
+StoreAttributes ReadAttributes(const H5::Group& group);
+
+/// \brief Throws cylhon::Error "<path>: /<name> has N rows, expected M" when sizes disagree.
+void CheckRows(const std::string& path, const std::string& name, size_t rows, size_t expected);
+
+}  // namespace cylhon::h5
