@@ -1,0 +1,186 @@
+#include "sim/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "sim/shapes.h"
+
+namespace cylhon {
+
+const OptionsBinding<SceneOptions>& SceneOptionsBinding() {
+  static const auto* binding = [] {
+    auto* b = new OptionsBinding<SceneOptions>(
+        "scene", "the room, the subject's motion, clutter and body-shape jitter (DESIGN 4.2)");
+    b->Real("room_width_m", &SceneOptions::room_width_m, 1.0, 50.0, "room extent along x (m)")
+        .Real("room_depth_m", &SceneOptions::room_depth_m, 1.0, 50.0, "room extent along y (m)")
+        .Real("room_height_m", &SceneOptions::room_height_m, 1.0, 20.0, "wall height (m)")
+        .Real("subject_area_radius_m", &SceneOptions::subject_area_radius_m, 0.0, 5.0,
+              "the subject stays within this distance of the centre (m)")
+        .Real("turn_deg_per_frame", &SceneOptions::turn_deg_per_frame, 0.0, 180.0,
+              "mean yaw change between frames of a session (deg)")
+        .Real("step_m_per_frame", &SceneOptions::step_m_per_frame, 0.0, 2.0,
+              "mean walk between frames of a session (m)")
+        .Real("height_jitter", &SceneOptions::height_jitter, 0.0, 0.5,
+              "subject height scale drawn in [1 - h, 1 + h]")
+        .Real("girth_jitter", &SceneOptions::girth_jitter, 0.0, 0.5,
+              "subject girth scale drawn in [1 - g, 1 + g]")
+        .Int("clutter_min", &SceneOptions::clutter_min, 0, 100, "fewest clutter objects per session")
+        .Int("clutter_max", &SceneOptions::clutter_max, 0, 100, "most clutter objects per session")
+        .Real("clutter_area_radius_m", &SceneOptions::clutter_area_radius_m, 0.0, 20.0,
+              "clutter lies within this distance of the centre (m)")
+        .Real("clutter_clearance_m", &SceneOptions::clutter_clearance_m, 0.0, 5.0,
+              "gap between footprints (m)")
+        .Real("clutter_max_radius_m", &SceneOptions::clutter_max_radius_m, 0.05, 5.0,
+              "largest footprint radius of a clutter asset (m)")
+        .Check([](const SceneOptions& o) {
+          return o.clutter_min > o.clutter_max ? std::string("clutter_min exceeds clutter_max")
+                                               : std::string();
+        });
+    return b;
+  }();
+  return *binding;
+}
+
+namespace {
+
+AssetEntry GeneratedEntry(const std::string& name, const std::string& asset_class,
+                          const std::string& pose, double width, double depth, double height) {
+  AssetEntry entry;
+  entry.id = "generated/" + name;
+  entry.library = "generated";
+  entry.name = name;
+  entry.category = asset_class == "human" ? "People" : "Generated";
+  entry.asset_class = asset_class;
+  entry.pose = pose;
+  entry.width_m = width;
+  entry.depth_m = depth;
+  entry.height_m = height;
+  entry.licence = "generated";
+  return entry;
+}
+
+Mesh GeneratedMesh(const AssetEntry& entry) {
+  if (entry.asset_class == "human") {
+    Mesh mesh = MakeTestPerson(static_cast<float>(entry.height_m));
+    mesh.id = entry.id;
+    return mesh;
+  }
+  const float x = static_cast<float>(entry.depth_m / 2), y = static_cast<float>(entry.width_m / 2);
+  Mesh mesh = MakeBox(entry.id, {-x, -y, 0}, {x, y, static_cast<float>(entry.height_m)},
+                      Eigen::Vector3f(0.55f, 0.4f, 0.25f));
+  return mesh;
+}
+
+}  // namespace
+
+std::shared_ptr<AssetSource> AssetSource::FromCache(const std::string& cache_dir) {
+  auto source = std::make_shared<AssetSource>();
+  source->catalog_ = LoadAssetCatalog(cache_dir);
+  return source;
+}
+
+std::shared_ptr<AssetSource> AssetSource::Generated() {
+  auto source = std::make_shared<AssetSource>();
+  auto& entries = source->catalog_.entries;
+  const double heights[] = {1.58, 1.66, 1.72, 1.78, 1.85, 1.9};
+  for (int i = 0; i < 6; ++i) {
+    entries.push_back(GeneratedEntry("person" + std::to_string(i + 1), "human", "standing", 0.54,
+                                     0.3, heights[i]));
+  }
+  for (int i = 0; i < 3; ++i) {
+    entries.push_back(GeneratedEntry("holding" + std::to_string(i + 1), "human", "holding", 0.54,
+                                     0.3, heights[i + 2]));
+  }
+  entries.push_back(GeneratedEntry("table", "object", "", 1.2, 0.8, 0.75));
+  entries.push_back(GeneratedEntry("chair", "object", "", 0.45, 0.45, 0.9));
+  entries.push_back(GeneratedEntry("cabinet", "object", "", 0.6, 0.4, 1.2));
+  entries.push_back(GeneratedEntry("shelf", "object", "", 0.8, 0.3, 1.8));
+  entries.push_back(GeneratedEntry("column", "object", "", 0.3, 0.3, 1.7));
+  return source;
+}
+
+std::shared_ptr<const Mesh> AssetSource::MeshOf(const AssetEntry& entry) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = meshes_.find(entry.id); it != meshes_.end()) return it->second;
+  }
+  auto mesh = std::make_shared<const Mesh>(entry.library == "generated" ? GeneratedMesh(entry)
+                                                                        : LoadAssetMesh(entry));
+  std::lock_guard<std::mutex> lock(mutex_);
+  meshes_.emplace(entry.id, mesh);
+  return mesh;
+}
+
+Placement Place(const AssetEntry& entry, double x_m, double y_m, double yaw_deg, double girth_scale,
+                double height_scale) {
+  Placement placement;
+  placement.asset_id = entry.id;
+  placement.x_m = x_m;
+  placement.y_m = y_m;
+  placement.yaw_deg = yaw_deg;
+  placement.girth_scale = girth_scale;
+  placement.height_scale = height_scale;
+  placement.radius_m = 0.5 * std::max(entry.width_m, entry.depth_m) * girth_scale;
+  placement.height_m = (entry.elevation_m + entry.height_m) * height_scale;
+  return placement;
+}
+
+Mesh RoomMesh(const SceneOptions& options) {
+  return MakeRoom(static_cast<float>(options.room_width_m), static_cast<float>(options.room_depth_m),
+                  static_cast<float>(options.room_height_m));
+}
+
+Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const Placement& subject,
+                   const std::vector<Placement>& clutter, const Mesh* room) {
+  Scene scene;
+  scene.meshes.push_back(room != nullptr ? *room : RoomMesh(options));
+  const auto add = [&](const Placement& placement) {
+    Mesh mesh = *assets.MeshOf(assets.catalog().Get(placement.asset_id));
+    PlaceMesh(&mesh, placement.yaw_deg, placement.x_m, placement.y_m, placement.girth_scale,
+              placement.height_scale);
+    scene.meshes.push_back(std::move(mesh));
+  };
+  add(subject);
+  scene.subject_mesh = 1;
+  for (const Placement& placement : clutter) add(placement);
+  return scene;
+}
+
+std::vector<Placement> PlaceClutter(const SceneOptions& options,
+                                    const std::vector<const AssetEntry*>& pool, int count,
+                                    double keep_out_radius_m, uint64_t seed) {
+  std::vector<const AssetEntry*> small;
+  for (const AssetEntry* entry : pool) {
+    if (0.5 * std::max(entry->width_m, entry->depth_m) <= options.clutter_max_radius_m) {
+      small.push_back(entry);
+    }
+  }
+  std::vector<Placement> placed;
+  if (small.empty() || count <= 0) return placed;
+  Rng rng(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int k = 0; k < count; ++k) {
+    const AssetEntry& entry = *small[static_cast<size_t>(unit(rng) * small.size()) % small.size()];
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      const double r = options.clutter_area_radius_m * std::sqrt(unit(rng));
+      const double a = 2 * M_PI * unit(rng);
+      const Placement candidate =
+          Place(entry, r * std::cos(a), r * std::sin(a), 360.0 * unit(rng), 1.0, 1.0);
+      const double centre_distance = std::hypot(candidate.x_m, candidate.y_m);
+      bool free = centre_distance >= keep_out_radius_m + candidate.radius_m + options.clutter_clearance_m;
+      for (const Placement& other : placed) {
+        free = free && std::hypot(candidate.x_m - other.x_m, candidate.y_m - other.y_m) >=
+                           candidate.radius_m + other.radius_m + options.clutter_clearance_m;
+      }
+      if (free) {
+        placed.push_back(candidate);
+        break;
+      }
+    }
+  }
+  return placed;
+}
+
+}  // namespace cylhon

@@ -1,0 +1,83 @@
+// Scene composition (DESIGN §4.2): the room, one subject near the centre with a random yaw (its frontal
+// direction, since an asset's front faces +x), per-sample body-shape jitter, optional clutter with
+// footprints that overlap neither the subject's area nor each other. Plans are pure functions of the
+// run seed and the session index, so labels are known without rendering and any shard can recompute them.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "sim/assets.h"
+#include "sim/mesh.h"
+
+namespace cylhon {
+
+/// \brief [scene]: the room, the subject's motion within a session, clutter and body-shape jitter.
+struct SceneOptions {
+  double room_width_m = 6.5;           // room extent along world x (m); the ring must fit inside
+  double room_depth_m = 6.5;           // room extent along world y (m)
+  double room_height_m = 2.8;          // wall height (m)
+  double subject_area_radius_m = 0.3;  // the subject stays within this distance of the centre (m)
+  double turn_deg_per_frame = 20.0;    // mean yaw change between frames of a session (deg)
+  double step_m_per_frame = 0.05;      // mean walk between frames of a session (m)
+  double height_jitter = 0.0;          // subject height scale drawn in [1 - h, 1 + h]
+  double girth_jitter = 0.0;           // subject girth (x, y) scale drawn in [1 - g, 1 + g]
+  int clutter_min = 0;                 // fewest clutter objects per session
+  int clutter_max = 0;                 // most clutter objects per session
+  double clutter_area_radius_m = 2.0;  // clutter footprints lie within this distance of the centre (m)
+  double clutter_clearance_m = 0.15;   // gap between footprints (m)
+  double clutter_max_radius_m = 0.6;   // clutter assets with a larger footprint radius are not used (m)
+};
+const OptionsBinding<SceneOptions>& SceneOptionsBinding();
+
+/// \brief One asset placed on the floor: x_world = Rz(yaw)·diag(g, g, h)·x_asset + (x, y, 0).
+struct Placement {
+  std::string asset_id;
+  double x_m = 0, y_m = 0;
+  double yaw_deg = 0;        // = frontal direction (world azimuth about z)
+  double girth_scale = 1, height_scale = 1;
+  double radius_m = 0;       // footprint radius: half the larger horizontal extent
+  double height_m = 0;       // top of the placed asset above the floor
+};
+
+/// \brief The assets a dataset draws from: the real catalogue, or generated stand-ins (tests).
+class AssetSource {
+ public:
+  /// \brief The catalogue of `cache_dir` (throws "run scripts/fetch_assets.sh" when missing).
+  static std::shared_ptr<AssetSource> FromCache(const std::string& cache_dir);
+  /// \brief Generated meshes (library "generated"): people of several heights, boxes, columns.
+  static std::shared_ptr<AssetSource> Generated();
+
+  const AssetCatalog& catalog() const { return catalog_; }
+  /// \brief The mesh of an entry in the asset frame (loaded once, then cached). Thread-safe.
+  std::shared_ptr<const Mesh> MeshOf(const AssetEntry& entry) const;
+
+ private:
+  AssetCatalog catalog_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::string, std::shared_ptr<const Mesh>> meshes_;
+};
+
+/// \brief A placement of `entry` with the footprint radius and height filled in.
+Placement Place(const AssetEntry& entry, double x_m, double y_m, double yaw_deg, double girth_scale,
+                double height_scale);
+
+/// \brief The room mesh of the options.
+Mesh RoomMesh(const SceneOptions& options);
+
+/// \brief Scene = room (mesh 0), subject (mesh 1, Scene::subject_mesh), then clutter.
+Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const Placement& subject,
+                   const std::vector<Placement>& clutter, const Mesh* room = nullptr);
+
+/// \brief Clutter placements from `pool` (entries with a footprint up to clutter_max_radius_m), not
+/// overlapping the disk keep_out_radius_m around the centre nor each other. May return fewer than
+/// asked when the area is full.
+std::vector<Placement> PlaceClutter(const SceneOptions& options,
+                                    const std::vector<const AssetEntry*>& pool, int count,
+                                    double keep_out_radius_m, uint64_t seed);
+
+}  // namespace cylhon

@@ -1,0 +1,467 @@
+#include "sim/simulate.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/rng.h"
+#include "io/calibration_file.h"
+#include "io/oni.h"
+#include "sim/shapes.h"
+#include "io/pcd.h"
+
+namespace cylhon {
+
+namespace fs = std::filesystem;
+
+const OptionsBinding<DatasetOptions>& DatasetOptionsBinding() {
+  static const auto* binding = [] {
+    auto* b = new OptionsBinding<DatasetOptions>(
+        "dataset", "what a simulated recording holds (DESIGN 4.3; configs/datasets/*.ini)");
+    b->Text("name", &DatasetOptions::name, "dataset name (provenance)")
+        .Text("split", &DatasetOptions::split, "the split column of labels.csv")
+        .Int("human_captures", &DatasetOptions::human_captures, 0, 1000000,
+             "frames whose subject is a person")
+        .Int("object_captures", &DatasetOptions::object_captures, 0, 1000000,
+             "frames whose subject is an object")
+        .Int("frames_per_session", &DatasetOptions::frames_per_session, 1, 10000,
+             "frames per session (one subject per session)")
+        .Text("human_poses", &DatasetOptions::human_poses,
+              "comma list of poses: standing, holding, sitting, lying")
+        .Choice("people", &DatasetOptions::people,
+                {{"train", PeoplePool::kTrain}, {"test", PeoplePool::kTest}, {"all", PeoplePool::kAll}},
+                "which side of the subject-disjoint people split")
+        .Real("test_people_fraction", &DatasetOptions::test_people_fraction, 0.0, 1.0,
+              "share of each pose's people held out for the test sets (keep equal across datasets)")
+        .Flag("include_reserved", &DatasetOptions::include_reserved,
+              "also use the reserved (KatorLegaz, Scopia, Mannequin) people")
+        .Text("object_ids", &DatasetOptions::object_ids,
+              "comma list of object asset ids; empty = every object passing the filters")
+        .Text("exclude_object_ids", &DatasetOptions::exclude_object_ids,
+              "comma list of object asset ids never used")
+        .Text("exclude_categories", &DatasetOptions::exclude_categories,
+              "comma list of object categories never used")
+        .Real("object_min_height_m", &DatasetOptions::object_min_height_m, 0.0, 100.0,
+              "lowest object subject (m)")
+        .Real("object_max_height_m", &DatasetOptions::object_max_height_m, 0.0, 100.0,
+              "tallest object subject (m)")
+        .Flag("write_pcd", &DatasetOptions::write_pcd, "organized XYZRGBA PCD per Kinect per frame")
+        .Int("jpeg_quality", &DatasetOptions::jpeg_quality, 1, 100, "colour stream JPEG quality")
+        .Flag("generated_assets", &DatasetOptions::generated_assets,
+              "generated stand-in meshes instead of the asset cache (tests)")
+        .Text("asset_cache", &DatasetOptions::asset_cache,
+              "asset cache folder; empty = $CYLHON_ASSET_CACHE or <source>/cache/assets");
+    return b;
+  }();
+  return *binding;
+}
+
+SimulateOptions ParseSimulateOptions(const Config& config) {
+  SimulateOptions options;
+  options.dataset = DatasetOptionsBinding().Parse(config);
+  options.scene = SceneOptionsBinding().Parse(config);
+  options.platform = PlatformOptionsBinding().Parse(config);
+  options.kinect = KinectOptionsBinding().Parse(config);
+  options.calibration_target = CalibrationTargetOptionsBinding().Parse(config);
+  return options;
+}
+
+namespace {
+
+std::vector<std::string> SplitComma(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    const size_t begin = item.find_first_not_of(" \t");
+    if (begin == std::string::npos) continue;
+    items.push_back(item.substr(begin, item.find_last_not_of(" \t") - begin + 1));
+  }
+  return items;
+}
+
+double WrapDeg(double deg) {
+  deg = std::fmod(deg, 360.0);
+  return deg < 0 ? deg + 360.0 : deg;
+}
+
+std::string SessionName(size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "s%04zu", index);
+  return name;
+}
+
+}  // namespace
+
+bool IsTestPerson(const AssetCatalog& catalog, const AssetEntry& person, double test_fraction) {
+  if (person.reserved) return true;  // the unseen-library pool is never training data
+  std::vector<const AssetEntry*> group = catalog.Select("human", person.pose, false);
+  std::sort(group.begin(), group.end(), [](const AssetEntry* a, const AssetEntry* b) {
+    const uint64_t ha = StableHash(a->id), hb = StableHash(b->id);
+    return ha != hb ? ha < hb : a->id < b->id;
+  });
+  const size_t test_count = static_cast<size_t>(std::ceil(test_fraction * group.size() - 1e-9));
+  for (size_t i = 0; i < test_count && i < group.size(); ++i) {
+    if (group[i]->id == person.id) return true;
+  }
+  return false;
+}
+
+std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog, const DatasetOptions& options) {
+  std::vector<const AssetEntry*> pool;
+  for (const std::string& pose : SplitComma(options.human_poses)) {
+    static const std::set<std::string> kPoses = {"standing", "holding", "sitting", "lying"};
+    if (!kPoses.count(pose)) {
+      throw Error("[dataset] human_poses: unknown pose '" + pose +
+                  "' (accepted: standing, holding, sitting, lying)");
+    }
+    for (const AssetEntry* person : catalog.Select("human", pose, options.include_reserved)) {
+      const bool test = IsTestPerson(catalog, *person, options.test_people_fraction);
+      if ((options.people == PeoplePool::kTrain && test) ||
+          (options.people == PeoplePool::kTest && !test)) {
+        continue;
+      }
+      pool.push_back(person);
+    }
+  }
+  if (pool.empty()) {
+    throw Error("[dataset] human_poses = '" + options.human_poses +
+                "': empty human pool (people = " + DatasetOptionsBinding().FormatKey(options, "people") +
+                ", include_reserved = " + (options.include_reserved ? "true" : "false") + ")");
+  }
+  return pool;
+}
+
+std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const DatasetOptions& options) {
+  std::vector<const AssetEntry*> pool;
+  const std::vector<std::string> ids = SplitComma(options.object_ids);
+  const std::vector<std::string> excluded_ids = SplitComma(options.exclude_object_ids);
+  const std::vector<std::string> excluded_categories = SplitComma(options.exclude_categories);
+  for (const std::string& id : excluded_ids) catalog.Get(id);  // unknown ids are errors
+  const auto excluded = [&](const AssetEntry& entry) {
+    return std::count(excluded_ids.begin(), excluded_ids.end(), entry.id) > 0;
+  };
+  if (!ids.empty()) {
+    for (const std::string& id : ids) {
+      const AssetEntry& entry = catalog.Get(id);
+      if (entry.asset_class != "object") {
+        throw Error("[dataset] object_ids: '" + id + "' is a " + entry.asset_class +
+                    ", not an object");
+      }
+      if (!excluded(entry)) pool.push_back(&entry);
+    }
+  } else {
+    for (const AssetEntry* entry : catalog.Select("object")) {
+      const double top = entry->elevation_m + entry->height_m;
+      if (std::count(excluded_categories.begin(), excluded_categories.end(), entry->category)) continue;
+      if (top < options.object_min_height_m || top > options.object_max_height_m) continue;
+      if (entry->elevation_m > 0.05) continue;  // wall-mounted or hanging: not a floor-standing subject
+      if (!excluded(*entry)) pool.push_back(entry);
+    }
+  }
+  if (pool.empty()) {
+    throw Error("[dataset] object_ids / exclude_object_ids / exclude_categories / object_*_height_m: "
+                "empty object pool");
+  }
+  return pool;
+}
+
+std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
+                                      uint64_t run_seed) {
+  const DatasetOptions& dataset = options.dataset;
+  const SceneOptions& scene = options.scene;
+  std::vector<const AssetEntry*> humans, objects;
+  if (dataset.human_captures > 0) humans = HumanPool(catalog, dataset);
+  const bool need_objects =
+      dataset.object_captures > 0 || (dataset.human_captures > 0 && scene.clutter_max > 0);
+  if (need_objects) objects = ObjectPool(catalog, dataset);
+
+  // Subjects are used in turn, in an order shuffled once per split (balanced use of every asset).
+  const auto shuffled = [&](std::vector<const AssetEntry*> pool, const std::string& what) {
+    Rng rng(SeedFor(run_seed, dataset.split + "/" + what + "_order"));
+    std::shuffle(pool.begin(), pool.end(), rng);
+    return pool;
+  };
+  humans = shuffled(humans, "human");
+  const std::vector<const AssetEntry*> object_order = shuffled(objects, "object");
+
+  std::vector<SessionPlan> plans;
+  const int fps = dataset.frames_per_session;
+  const auto add_sessions = [&](const std::string& label_class, int captures,
+                                const std::vector<const AssetEntry*>& pool) {
+    const int sessions = (captures + fps - 1) / fps;
+    for (int k = 0; k < sessions; ++k) {
+      SessionPlan plan;
+      plan.name = SessionName(plans.size());
+      plan.label_class = label_class;
+      const AssetEntry& entry = *pool[static_cast<size_t>(k) % pool.size()];
+      Rng rng(SeedFor(run_seed, dataset.split + "/session/" + plan.name));
+      std::uniform_real_distribution<double> unit(0, 1);
+      const auto symmetric = [&](double half_width) { return 1.0 + half_width * (2 * unit(rng) - 1); };
+      const double height_scale = label_class == "human" ? symmetric(scene.height_jitter) : 1.0;
+      const double girth_scale = label_class == "human" ? symmetric(scene.girth_jitter) : 1.0;
+      const double r0 = scene.subject_area_radius_m * std::sqrt(unit(rng)), a0 = 2 * M_PI * unit(rng);
+      double x = r0 * std::cos(a0), y = r0 * std::sin(a0), yaw = 360.0 * unit(rng);
+      const double turn_sign = unit(rng) < 0.5 ? -1.0 : 1.0;
+      const int frames = std::min(fps, captures - k * fps);
+      for (int f = 0; f < frames; ++f) {
+        plan.frames.push_back(Place(entry, x, y, WrapDeg(yaw), girth_scale, height_scale));
+        yaw += turn_sign * scene.turn_deg_per_frame * (0.5 + unit(rng));
+        const double step = scene.step_m_per_frame * (0.5 + unit(rng)), heading = 2 * M_PI * unit(rng);
+        x += step * std::cos(heading);
+        y += step * std::sin(heading);
+        const double r = std::hypot(x, y);
+        if (r > scene.subject_area_radius_m && r > 0) {
+          x *= scene.subject_area_radius_m / r;
+          y *= scene.subject_area_radius_m / r;
+        }
+      }
+      if (scene.clutter_max > 0 && !object_order.empty()) {
+        const int count = scene.clutter_min +
+                          static_cast<int>(unit(rng) * (scene.clutter_max - scene.clutter_min + 1));
+        double subject_radius = 0;
+        for (const Placement& p : plan.frames) subject_radius = std::max(subject_radius, p.radius_m);
+        std::vector<const AssetEntry*> clutter_pool;
+        for (const AssetEntry* object : object_order) {
+          if (object->id != entry.id) clutter_pool.push_back(object);
+        }
+        plan.clutter = PlaceClutter(scene, clutter_pool, count,
+                                    scene.subject_area_radius_m + subject_radius,
+                                    SeedFor(run_seed, dataset.split + "/clutter/" + plan.name));
+      }
+      plans.push_back(std::move(plan));
+    }
+  };
+  if (dataset.human_captures > 0) add_sessions("human", dataset.human_captures, humans);
+  if (dataset.object_captures > 0) add_sessions("object", dataset.object_captures, object_order);
+  return plans;
+}
+
+std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const std::string& split) {
+  std::vector<FrameLabel> labels;
+  const auto row = [&](const SessionPlan& plan, int frame, const std::string& label_class,
+                       const Placement& p) {
+    FrameLabel label;
+    label.session = plan.name;
+    label.frame = frame;
+    label.label_class = label_class;
+    label.subject = p.asset_id;
+    label.frontal_deg = p.yaw_deg;
+    label.split = split;
+    label.x_m = p.x_m;
+    label.y_m = p.y_m;
+    label.radius_m = p.radius_m;
+    label.height_m = p.height_m;
+    labels.push_back(label);
+  };
+  for (const SessionPlan& plan : plans) {
+    for (size_t f = 0; f < plan.frames.size(); ++f) {
+      row(plan, static_cast<int>(f), plan.label_class, plan.frames[f]);
+      for (const Placement& clutter : plan.clutter) row(plan, static_cast<int>(f), "object", clutter);
+    }
+  }
+  return labels;
+}
+
+namespace {
+
+struct Writer {
+  const SimulateOptions& options;
+  const AssetSource& assets;
+  const std::vector<KinectPose>& kinects;
+  uint64_t run_seed;
+  Mesh room;
+
+  OniStreamInfo StreamInfo() const {
+    OniStreamInfo info;
+    const Intrinsics& K = kinects.front().intrinsics;
+    info.width = K.width;
+    info.height = K.height;
+    info.horizontal_fov_rad = 2 * std::atan(K.width / (2 * K.fx));
+    info.vertical_fov_rad = 2 * std::atan(K.height / (2 * K.fy));
+    info.has_color = true;
+    info.depth_codec = DepthCodec::k16zT;
+    info.jpeg_quality = options.dataset.jpeg_quality;
+    return info;
+  }
+
+  // Renders every Kinect of one scene; `sample` names the random draws (session/frame).
+  std::vector<KinectView> RenderAll(const Scene& scene, const std::string& sample) const {
+    const KinectRenderer renderer(scene);
+    std::vector<KinectView> views;
+    for (size_t k = 0; k < kinects.size(); ++k) {
+      std::vector<KinectPose> others;
+      for (size_t j = 0; j < kinects.size(); ++j) {
+        if (j != k) others.push_back(kinects[j]);
+      }
+      views.push_back(renderer.Render(kinects[k], others, options.kinect,
+                                      SeedFor(run_seed, sample + "/kinect" + std::to_string(k + 1))));
+    }
+    return views;
+  }
+
+  void WritePcd(const std::string& path, const KinectView& view, const Intrinsics& K) const {
+    OrganizedCloud cloud;
+    cloud.width = view.width;
+    cloud.height = view.height;
+    cloud.points_in_camera.resize(static_cast<size_t>(view.width) * view.height);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int v = 0; v < view.height; ++v) {
+      for (int u = 0; u < view.width; ++u) {
+        const size_t i = static_cast<size_t>(v) * view.width + u;
+        cloud.points_in_camera[i] =
+            view.depth_mm[i] == 0 ? Eigen::Vector3f(nan, nan, nan)
+                                  : K.BackProject(u, v, view.depth_mm[i] / 1000.0).cast<float>();
+      }
+    }
+    cloud.rgb = view.rgb;
+    WriteOrganizedPcd(path, cloud);
+  }
+
+  // Renders and writes one session into recording/sessions/<folder>/.
+  void WriteSession(const SessionPlan& plan, const std::string& recording,
+                    const std::string& folder) const {
+    std::vector<std::vector<OniFrame>> frames(kinects.size());
+    for (size_t f = 0; f < plan.frames.size(); ++f) {
+      const Scene scene = ComposeScene(options.scene, assets, plan.frames[f], plan.clutter, &room);
+      const std::vector<KinectView> views = RenderAll(scene, plan.name + "/" + std::to_string(f));
+      for (size_t k = 0; k < views.size(); ++k) {
+        if (options.dataset.write_pcd) {
+          WritePcd(SessionPcdPath(recording, folder, static_cast<int>(k + 1), static_cast<int>(f)),
+                   views[k], kinects[k].intrinsics);
+        }
+        frames[k].push_back({views[k].depth_mm, views[k].rgb, static_cast<uint64_t>(f) * 33333});
+      }
+    }
+    for (size_t k = 0; k < kinects.size(); ++k) {
+      WriteOni(SessionOniPath(recording, folder, static_cast<int>(k + 1)), StreamInfo(), frames[k]);
+    }
+  }
+
+  void WriteCalibrationTarget(const std::string& recording) const {
+    const CalibrationTargetOptions& target = options.calibration_target;
+    const std::vector<Eigen::Vector3d> centres =
+        CalibrationTargetCentres(target, kinects, options.kinect, run_seed);
+    std::vector<std::vector<OniFrame>> frames(kinects.size());
+    std::string csv = "frame,x_m,y_m,z_m,radius_m\n";
+    for (size_t m = 0; m < centres.size(); ++m) {
+      Scene scene;
+      scene.meshes.push_back(room);
+      scene.meshes.push_back(MakeSphere("calibration_target", centres[m].cast<float>(),
+                                        static_cast<float>(target.radius_m),
+                                        std::max(4, target.segments / 2), target.segments));
+      scene.subject_mesh = 1;
+      const std::vector<KinectView> views = RenderAll(scene, "calibration_target/" + std::to_string(m));
+      for (size_t k = 0; k < views.size(); ++k) {
+        frames[k].push_back({views[k].depth_mm, views[k].rgb, static_cast<uint64_t>(m) * 33333});
+      }
+      char line[160];
+      std::snprintf(line, sizeof(line), "%zu,%.6f,%.6f,%.6f,%.6f\n", m, centres[m].x(), centres[m].y(),
+                    centres[m].z(), target.radius_m);
+      csv += line;
+    }
+    for (size_t k = 0; k < kinects.size(); ++k) {
+      WriteOni(CalibrationOniPath(recording, static_cast<int>(k + 1)), StreamInfo(), frames[k]);
+    }
+    // Simulator-only truth beside the ONIs (like ground_truth.yml, never read by the pipeline).
+    WriteTextFileAtomically(recording + "/calibration_target/ground_truth_centres.csv", csv);
+  }
+};
+
+void WriteMetadata(const SimulateOptions& options, const std::string& recording,
+                   const std::vector<SessionPlan>& plans, const std::vector<KinectPose>& kinects,
+                   uint64_t run_seed, const std::string& provenance) {
+  fs::create_directories(recording);
+  RecordingInfo info;
+  info.kinect_count = static_cast<int>(kinects.size());
+  info.width = options.platform.width;
+  info.height = options.platform.height;
+  info.fps = 30;
+  info.has_oni = true;
+  info.has_pcd = options.dataset.write_pcd;
+  for (const SessionPlan& plan : plans) info.sessions.push_back(plan.name);
+  info.has_calibration_target = options.calibration_target.enabled;
+  info.provenance = provenance;
+  WriteRecordingInfo(recording, info);
+  WriteLabels(recording + "/labels.csv", LabelsOf(plans, options.dataset.split));
+  WriteCalibration(recording + "/ground_truth.yml",
+                   CalibrationOf(kinects, "simulator ground truth; " + provenance));
+  WriteCalibration(recording + "/calibration_initial.yml",
+                   CalibrationOf(PerturbedKinects(kinects, options.platform, run_seed),
+                                 "coarse initial calibration (ground truth perturbed by " +
+                                     std::to_string(options.platform.rotation_error_deg) + " deg, " +
+                                     std::to_string(options.platform.translation_error_m) + " m)"));
+}
+
+}  // namespace
+
+void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64_t run_seed,
+              const Shard& shard, const std::string& provenance) {
+  // Everything a user can get wrong is checked before any rendering.
+  const std::shared_ptr<AssetSource> assets =
+      options.dataset.generated_assets
+          ? AssetSource::Generated()
+          : AssetSource::FromCache(options.dataset.asset_cache.empty() ? DefaultAssetCache()
+                                                                       : options.dataset.asset_cache);
+  const std::vector<SessionPlan> plans = PlanSessions(options, assets->catalog(), run_seed);
+  const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
+  if (options.calibration_target.enabled) {
+    CalibrationTargetCentres(options.calibration_target, kinects, options.kinect, run_seed);
+  }
+  const Writer writer{options, *assets, kinects, run_seed, RoomMesh(options.scene)};
+
+  const bool whole = shard.IsWhole();
+  const std::string pid = std::to_string(::getpid());
+  std::string recording = out_dir;
+  if (whole) {
+    if (fs::exists(out_dir)) {
+      throw Error(out_dir + ": already exists (expected a new folder; remove it or choose another --out)");
+    }
+    recording = out_dir + ".tmp." + pid;
+    fs::remove_all(recording);
+  }
+  try {
+    WriteMetadata(options, recording, plans, kinects, run_seed, provenance);
+    if (options.calibration_target.enabled && (whole || shard.index == 1)) {
+      writer.WriteCalibrationTarget(recording);
+    }
+    std::vector<size_t> owned;
+    for (size_t i = 0; i < plans.size(); ++i) {
+      if (shard.Owns(i) && !fs::is_directory(recording + "/sessions/" + plans[i].name)) owned.push_back(i);
+    }
+    Progress progress("simulate " + options.dataset.name, static_cast<int64_t>(owned.size()));
+    for (size_t i : owned) {
+      const std::string folder = plans[i].name + ".tmp." + pid;
+      fs::remove_all(recording + "/sessions/" + folder);
+      fs::create_directories(recording + "/sessions/" + folder);
+      try {
+        writer.WriteSession(plans[i], recording, folder);
+      } catch (...) {
+        fs::remove_all(recording + "/sessions/" + folder);
+        throw;
+      }
+      fs::rename(recording + "/sessions/" + folder, recording + "/sessions/" + plans[i].name);
+      progress.Tick();
+    }
+    progress.Finish();
+    if (whole) fs::rename(recording, out_dir);
+  } catch (...) {
+    if (whole) fs::remove_all(recording);
+    throw;
+  }
+}
+
+}  // namespace cylhon

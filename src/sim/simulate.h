@@ -1,0 +1,84 @@
+// The recording writer (DESIGN §4.3, `cylhon simulate`): plans every session from the run seed (which
+// subject, where, how it turns), renders each Kinect of each frame with the Kinect model and writes
+// what a real platform writes: recording.ini, calibration_initial.yml, ground_truth.yml,
+// calibration_target/kinect<i>.oni, sessions/<s>/kinect<i>.oni (+ PCD), labels.csv.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/run_options.h"
+#include "io/recording.h"
+#include "sim/kinect_renderer.h"
+#include "sim/platform.h"
+#include "sim/scene.h"
+
+namespace cylhon {
+
+enum class PeoplePool { kTrain, kTest, kAll };
+
+/// \brief [dataset]: what a recording holds.
+struct DatasetOptions {
+  std::string name = "dataset";          // recorded in recording.ini's provenance
+  std::string split = "train";           // the split column of labels.csv
+  int human_captures = 0;                // frames whose subject is a person
+  int object_captures = 0;               // frames whose subject is an object
+  int frames_per_session = 4;            // frames per session (one subject per session)
+  std::string human_poses = "standing";  // comma list of poses: standing, holding, sitting, lying
+  PeoplePool people = PeoplePool::kTrain;  // train | test | all: the subject-disjoint people split
+  double test_people_fraction = 0.3;     // share of each pose's people held out for the test sets
+  bool include_reserved = false;         // also use the reserved (unseen-library) people
+  std::string object_ids;                // comma list of object asset ids; empty = every object passing the filters
+  std::string exclude_object_ids;        // comma list of object asset ids never used
+  std::string exclude_categories = "Doors and windows";  // comma list of object categories never used (wall-mounted objects, elevation > 5 cm, are never used either)
+  double object_min_height_m = 0.0;      // objects lower than this are not subjects (m)
+  double object_max_height_m = 10.0;     // objects taller than this are not subjects (m)
+  bool write_pcd = false;                // organized XYZRGBA PCD per Kinect per frame
+  int jpeg_quality = 90;                 // colour stream JPEG quality
+  bool generated_assets = false;         // generated stand-in meshes instead of the asset cache (tests)
+  std::string asset_cache;               // asset cache folder; empty = $CYLHON_ASSET_CACHE or <source>/cache/assets
+};
+const OptionsBinding<DatasetOptions>& DatasetOptionsBinding();
+
+/// \brief Every section a dataset config holds.
+struct SimulateOptions {
+  DatasetOptions dataset;
+  SceneOptions scene;
+  PlatformOptions platform;
+  KinectOptions kinect;
+  CalibrationTargetOptions calibration_target;
+};
+SimulateOptions ParseSimulateOptions(const Config& config);
+
+/// \brief One session: one subject over several frames, clutter fixed.
+struct SessionPlan {
+  std::string name;                 // folder under sessions/
+  std::string label_class;          // "human" or "object"
+  std::vector<Placement> frames;    // the subject in each frame
+  std::vector<Placement> clutter;
+};
+
+/// \brief Test people: per pose, the ceil(fraction · n) people with the smallest StableHash(id). The
+/// same for every config with the same fraction, whatever else it selects (subject-disjoint splits).
+bool IsTestPerson(const AssetCatalog& catalog, const AssetEntry& person, double test_fraction);
+
+/// \brief The subject pools of the [dataset] filters; throws cylhon::Error naming the keys when empty.
+std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog, const DatasetOptions& options);
+std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const DatasetOptions& options);
+
+/// \brief Every session of the dataset (pure function of options, catalogue and seed).
+std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
+                                      uint64_t run_seed);
+
+/// \brief labels.csv rows of the plans: the subject of each frame, then each clutter object.
+std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const std::string& split);
+
+/// \brief Writes the recording into `out_dir`. Whole run: into a temporary folder renamed to out_dir at
+/// the end (out_dir must not exist). Shard K/N: the sessions it owns (each renamed into place when
+/// complete) and, for shard 1, the calibration target; every shard writes the (identical) metadata.
+void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64_t run_seed,
+              const Shard& shard, const std::string& provenance);
+
+}  // namespace cylhon
