@@ -1,0 +1,79 @@
+#include "classify/candidate_scores.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <thread>
+#include <utility>
+
+#include "core/error.h"
+
+namespace cylhon {
+
+std::vector<double> ScoreRows(const SvmModel& model, const DescriptorSet& set, int threads) {
+  std::vector<double> scores(set.rows(), NAN);
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t row = next++; row < set.rows(); row = next++) {
+      if (set.true_front[row] == 0) scores[row] = model.Score(set.Row(row), set.dimension);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(worker);
+  worker();
+  for (std::thread& thread : workers) thread.join();
+  return scores;
+}
+
+std::vector<CandidateScore> ScoreCandidates(const DescriptorSet& set,
+                                            const std::vector<double>& row_scores) {
+  CYLHON_CHECK(row_scores.size() == set.rows());
+  std::vector<CandidateScore> scores;
+  std::map<std::pair<int64_t, int>, size_t> index_of;
+  for (size_t row = 0; row < set.rows(); ++row) {
+    if (set.true_front[row] != 0 || std::isnan(row_scores[row])) continue;
+    const auto key = std::make_pair(set.candidate[row], static_cast<int>(set.view[row]));
+    auto [found, inserted] = index_of.emplace(key, scores.size());
+    if (inserted) {
+      CandidateScore score;
+      score.candidate = set.candidate[row];
+      score.view = set.view[row];
+      score.sample_id = set.sample_id[row];
+      score.subject = set.subject[row];
+      score.label = set.label[row];
+      score.frontal_deg = set.frontal_deg[row];
+      score.score = -1.0;
+      scores.push_back(score);
+    }
+    CandidateScore& score = scores[found->second];
+    ++score.hypotheses;
+    if (row_scores[row] > score.score) {
+      score.score = row_scores[row];
+      score.best_hypothesis_deg = set.hypothesis_deg[row];
+    }
+  }
+  return scores;
+}
+
+std::vector<CandidateScore> MaxOverViews(const std::vector<CandidateScore>& scores) {
+  std::vector<CandidateScore> best;
+  std::map<std::pair<int64_t, std::string>, size_t> index_of;
+  for (const CandidateScore& score : scores) {
+    if (score.view < 1) continue;
+    auto [found, inserted] =
+        index_of.emplace(std::make_pair(score.candidate, score.sample_id), best.size());
+    if (inserted) {
+      best.push_back(score);
+      best.back().view = 0;
+    } else if (score.score > best[found->second].score) {
+      CandidateScore& kept = best[found->second];
+      kept.score = score.score;
+      kept.best_hypothesis_deg = score.best_hypothesis_deg;
+      kept.hypotheses = score.hypotheses;
+    }
+  }
+  return best;
+}
+
+}  // namespace cylhon

@@ -1,0 +1,42 @@
+// From per-row probabilities to per-candidate scores (paper §2.3, DESIGN §5): a candidate's score
+// is the best probability over its N orientation hypotheses, and the argmax is its orientation
+// estimate.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "classify/svm_model.h"
+#include "io/stores.h"
+
+namespace cylhon {
+
+/// \brief The classification of one (candidate, view).
+struct CandidateScore {
+  int64_t candidate = -1;           // index in candidates.h5
+  int view = -1;                    // -1 CPC, i single Kinect i
+  std::string sample_id;            // "session/frame"
+  std::string subject;              // subject or asset id, "" for none
+  int label = -1;                   // 1 human, 0 object, -1 remnant
+  float frontal_deg = NAN;          // ground-truth front (NaN for objects)
+  double score = 0.0;               // max over hypotheses of P(human)
+  float best_hypothesis_deg = NAN;  // the hypothesis reaching it: the orientation estimate
+  int hypotheses = 0;               // N, hypothesis rows seen
+};
+
+/// \brief The model's score (SvmModel::Score) of every row with true_front == 0; NaN on true-front
+/// rows (they only train). Runs `threads` rows at once; the result does not depend on it.
+std::vector<double> ScoreRows(const SvmModel& model, const DescriptorSet& set, int threads = 1);
+
+/// \brief Groups hypothesis rows (true_front == 0) by (candidate, view), in order of first
+/// appearance, keeping the best score and its hypothesis (the first among equal scores).
+/// \param[in] row_scores  one score per row of `set` (NaN rows are skipped)
+std::vector<CandidateScore> ScoreCandidates(const DescriptorSet& set,
+                                            const std::vector<double>& row_scores);
+
+/// \brief Max-SPC (paper §3.2): per (candidate, sample), the best score over single views (view >=
+/// 1), with view set to 0. CPC scores (view -1) are ignored.
+std::vector<CandidateScore> MaxOverViews(const std::vector<CandidateScore>& scores);
+
+}  // namespace cylhon

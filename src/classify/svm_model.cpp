@@ -1,0 +1,236 @@
+#include "classify/svm_model.h"
+
+#include <svm.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace cylhon {
+namespace {
+
+constexpr int kHumanLabel = 1;
+constexpr int kObjectLabel = 0;
+
+void Silent(const char*) {}
+// libsvm prints training progress on stdout; cylhon's stdout carries results only.
+void SilenceLibsvm() { svm_set_print_string_function(&Silent); }
+
+// Appends the non-zero entries of a row (1-based indices) and the terminator.
+void AppendNodes(const float* row, int dimension, std::vector<svm_node>* nodes) {
+  for (int d = 0; d < dimension; ++d) {
+    if (row[d] != 0.0f) nodes->push_back({d + 1, LibsvmValue(row[d])});
+  }
+  nodes->push_back({-1, 0.0});
+}
+
+}  // namespace
+
+double LibsvmValue(float value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.8g", static_cast<double>(value));
+  return std::strtod(buffer, nullptr);
+}
+
+SvmTrainParams SvmTrainParams::From(const SvmOptions& options) {
+  SvmTrainParams params;
+  params.kernel = options.kernel;
+  params.c = options.c;
+  params.gamma = options.gamma;
+  params.probability = options.probability;
+  params.balance_classes = options.balance_classes;
+  params.cache_mb = options.cache_mb;
+  params.tolerance = options.tolerance;
+  params.shrinking = options.shrinking;
+  return params;
+}
+
+struct SvmModel::Impl {
+  // Training rows: a model from svm_train points into these (its SVs are not copies).
+  std::vector<svm_node> nodes;
+  std::vector<svm_node*> x;
+  std::vector<double> y;
+  std::vector<int> weight_label;
+  std::vector<double> weight;
+  svm_model* model = nullptr;
+  int human_index = 0;  // index of label 1 in model->label (libsvm orders labels as first seen)
+
+  ~Impl() {
+    if (model != nullptr) svm_free_and_destroy_model(&model);
+  }
+
+  void FindHumanIndex(const std::string& where) {
+    if (svm_get_svm_type(model) != C_SVC || svm_get_nr_class(model) != 2) {
+      throw Error(where +
+                  ": not a two-class C-SVC libsvm model (expected a model from cylhon train)");
+    }
+    int labels[2];
+    svm_get_labels(model, labels);
+    if (labels[0] == kHumanLabel && labels[1] == kObjectLabel) {
+      human_index = 0;
+    } else if (labels[1] == kHumanLabel && labels[0] == kObjectLabel) {
+      human_index = 1;
+    } else {
+      throw Error(where + ": model labels are " + std::to_string(labels[0]) + " and " +
+                  std::to_string(labels[1]) + " (expected 1 = human and 0 = object)");
+    }
+  }
+};
+
+SvmModel::SvmModel() = default;
+SvmModel::~SvmModel() = default;
+SvmModel::SvmModel(SvmModel&&) noexcept = default;
+SvmModel& SvmModel::operator=(SvmModel&&) noexcept = default;
+
+SvmModel SvmModel::Train(const DescriptorSet& set, const std::vector<size_t>& rows,
+                         const SvmTrainParams& params, uint64_t seed) {
+  SilenceLibsvm();
+  auto impl = std::make_unique<Impl>();
+  int humans = 0;
+  std::vector<size_t> offsets;
+  for (size_t row : rows) {
+    CYLHON_CHECK(row < set.rows());
+    offsets.push_back(impl->nodes.size());
+    AppendNodes(set.Row(row), set.dimension, &impl->nodes);
+    const bool human = set.label[row] == kHumanLabel;
+    humans += human ? 1 : 0;
+    impl->y.push_back(human ? kHumanLabel : kObjectLabel);
+  }
+  const int objects = static_cast<int>(rows.size()) - humans;
+  if (humans == 0 || objects == 0) {
+    throw Error("training data: " + std::to_string(humans) + " human and " +
+                std::to_string(objects) + " object rows (expected both classes)");
+  }
+  for (size_t offset : offsets) impl->x.push_back(impl->nodes.data() + offset);
+
+  svm_problem problem;
+  problem.l = static_cast<int>(rows.size());
+  problem.y = impl->y.data();
+  problem.x = impl->x.data();
+
+  svm_parameter parameter = {};
+  parameter.svm_type = C_SVC;
+  parameter.kernel_type = params.kernel == SvmKernel::kRbf ? RBF : LINEAR;
+  parameter.degree = 3;
+  parameter.gamma = params.gamma > 0.0 ? params.gamma : 1.0 / std::max(1, set.dimension);
+  parameter.coef0 = 0.0;
+  parameter.cache_size = params.cache_mb;
+  parameter.eps = params.tolerance;
+  parameter.C = params.c;
+  parameter.nu = 0.5;
+  parameter.p = 0.1;
+  parameter.shrinking = params.shrinking ? 1 : 0;
+  parameter.probability = params.probability ? 1 : 0;
+  if (params.balance_classes) {
+    // Inverse class frequency, so each class carries half the total cost.
+    const double total = static_cast<double>(rows.size());
+    impl->weight_label = {kHumanLabel, kObjectLabel};
+    impl->weight = {total / (2.0 * humans), total / (2.0 * objects)};
+    parameter.nr_weight = 2;
+    parameter.weight_label = impl->weight_label.data();
+    parameter.weight = impl->weight.data();
+  }
+  if (const char* problem_text = svm_check_parameter(&problem, &parameter)) {
+    throw Error(std::string("[svm]: libsvm refuses the parameters: ") + problem_text);
+  }
+  // libsvm's probability model shuffles its internal cross-validation with rand().
+  std::srand(static_cast<unsigned>(seed ^ (seed >> 32)));
+  impl->model = svm_train(&problem, &parameter);
+  impl->FindHumanIndex("trained model");
+  SvmModel model;
+  model.impl_ = std::move(impl);
+  return model;
+}
+
+SvmModel SvmModel::Load(const std::string& path) {
+  SilenceLibsvm();
+  if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such model file");
+  {
+    // libsvm complains on stderr about foreign files; refuse them before it reads.
+    std::ifstream file(path);
+    std::string first_word;
+    file >> first_word;
+    if (first_word != "svm_type")
+      throw Error(path + ": not a libsvm model file (expected 'svm_type' first)");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->model = svm_load_model(path.c_str());
+  if (impl->model == nullptr) throw Error(path + ": not a libsvm model file");
+  impl->FindHumanIndex(path);
+  SvmModel model;
+  model.impl_ = std::move(impl);
+  return model;
+}
+
+void SvmModel::Save(const std::string& path) const {
+  CYLHON_CHECK(impl_ != nullptr);
+  AtomicOutput output(path);
+  if (svm_save_model(output.temp_path().c_str(), impl_->model) != 0) {
+    throw Error(path + ": cannot write the model");
+  }
+  output.Commit();
+}
+
+bool SvmModel::has_probability() const {
+  CYLHON_CHECK(impl_ != nullptr);
+  return svm_check_probability_model(impl_->model) != 0;
+}
+
+int SvmModel::support_vectors() const {
+  CYLHON_CHECK(impl_ != nullptr);
+  return svm_get_nr_sv(impl_->model);
+}
+
+double SvmModel::DecisionValue(const float* row, int dimension) const {
+  CYLHON_CHECK(impl_ != nullptr);
+  thread_local std::vector<svm_node> nodes;
+  nodes.clear();
+  AppendNodes(row, dimension, &nodes);
+  double decision = 0.0;
+  svm_predict_values(impl_->model, nodes.data(), &decision);
+  // libsvm's decision value is positive for its first label.
+  return impl_->human_index == 0 ? decision : -decision;
+}
+
+double SvmModel::HumanProbability(const float* row, int dimension) const {
+  CYLHON_CHECK(impl_ != nullptr);
+  CYLHON_CHECK(has_probability());
+  thread_local std::vector<svm_node> nodes;
+  nodes.clear();
+  AppendNodes(row, dimension, &nodes);
+  double probabilities[2] = {0.0, 0.0};
+  svm_predict_probability(impl_->model, nodes.data(), probabilities);
+  return probabilities[impl_->human_index];
+}
+
+double SvmModel::Score(const float* row, int dimension) const {
+  if (has_probability()) return HumanProbability(row, dimension);
+  return 1.0 / (1.0 + std::exp(-DecisionValue(row, dimension)));
+}
+
+void WriteLibsvmData(const std::string& path, const DescriptorSet& set,
+                     const std::vector<size_t>& rows) {
+  AtomicOutput output(path);
+  {
+    std::FILE* file = std::fopen(output.temp_path().c_str(), "w");
+    if (file == nullptr) throw Error(path + ": cannot write");
+    for (size_t row : rows) {
+      CYLHON_CHECK(row < set.rows());
+      std::fprintf(file, "%d", set.label[row] == kHumanLabel ? kHumanLabel : kObjectLabel);
+      const float* values = set.Row(row);
+      for (int d = 0; d < set.dimension; ++d) {
+        if (values[d] != 0.0f) std::fprintf(file, " %d:%.8g", d + 1, LibsvmValue(values[d]));
+      }
+      std::fprintf(file, "\n");
+    }
+    if (std::fclose(file) != 0) throw Error(path + ": cannot write");
+  }
+  output.Commit();
+}
+
+}  // namespace cylhon

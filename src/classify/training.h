@@ -1,0 +1,59 @@
+// Training the human/object classifier on a descriptor store (paper §2.3): which rows train, the
+// grid search over C and γ with subject-grouped cross-validation on training data only, the final
+// model.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "classify/svm_model.h"
+#include "classify/svm_options.h"
+#include "io/stores.h"
+
+namespace cylhon {
+
+/// \brief The training rows: every human's true-front row (true_front == 1) and every object's
+/// hypothesis rows (label 0); remnants (label -1) and humans' hypothesis rows are left out.
+std::vector<size_t> TrainingRows(const DescriptorSet& set);
+
+/// \brief One (C, γ) of the grid with its cross-validation criterion.
+struct GridPoint {
+  double c = 0.0;
+  double gamma = 0.0;  // the value libsvm used (1 / D when the grid says 0 or the kernel is linear)
+  double criterion = 0.0;  // AUC or F1 over the pooled held-out predictions
+};
+
+struct GridSearchResult {
+  double c = 0.0;  // the best point (the first in grid order among equals)
+  double gamma = 0.0;
+  double criterion = 0.0;
+  int folds = 0;                  // folds actually used (at most the number of subjects)
+  std::vector<GridPoint> points;  // every point, in grid order (C outer, γ inner)
+};
+
+/// \brief Grid search of options.c_grid × options.gamma_grid (γ only for the RBF kernel): for each
+/// point, subject-grouped k-fold cross-validation over `rows` (no probability model, decision
+/// values pooled over the held-out folds), scored by options.criterion. Runs `threads` points at
+/// once; the result does not depend on it. Throws cylhon::Error when the rows hold fewer than two
+/// subjects.
+GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>& rows,
+                            const SvmOptions& options, uint64_t seed, int threads = 1);
+
+/// \brief What TrainClassifier did.
+struct TrainSummary {
+  int human_rows = 0;
+  int object_rows = 0;
+  int subjects = 0;
+  bool searched = false;  // grid search ran (else options.c / options.gamma were used)
+  GridSearchResult grid;  // when searched
+  double c = 0.0;         // the parameters of the final model
+  double gamma = 0.0;
+};
+
+/// \brief Selects TrainingRows, runs the grid search when options.grid_search is on, then trains
+/// the final model on all training rows (with the probability model when options.probability is
+/// on).
+SvmModel TrainClassifier(const DescriptorSet& set, const SvmOptions& options, uint64_t seed,
+                         int threads = 1, TrainSummary* summary = nullptr);
+
+}  // namespace cylhon

@@ -1,0 +1,64 @@
+// cylhon train --descriptors FILE --out model.svm: the libsvm classifier of paper §2.3, with the
+// grid search over C and γ (subject-grouped cross-validation on the training data only). Owns
+// [svm].
+#include <cstdio>
+#include <string>
+
+#include "classify/svm_options.h"
+#include "classify/training.h"
+#include "cli/command.h"
+#include "core/log.h"
+#include "io/stores.h"
+
+namespace cylhon::cli {
+namespace {
+
+int RunTrain(const CommandContext& context) {
+  const std::string descriptors_path = RequiredArg(context, "descriptors");
+  const std::string model_path = RequiredArg(context, "out");
+  const SvmOptions options = SvmOptionsBinding().Parse(context.config);
+  const DescriptorSet set = ReadDescriptors(descriptors_path);
+  spdlog::info("train: {} rows of dimension {} from {}", set.rows(), set.dimension,
+               descriptors_path);
+
+  TrainSummary summary;
+  const SvmModel model = TrainClassifier(set, options, static_cast<uint64_t>(context.run.seed),
+                                         context.run.threads, &summary);
+  model.Save(model_path);
+
+  std::printf("training rows: %d human (true front), %d object (hypotheses), %d subjects\n",
+              summary.human_rows, summary.object_rows, summary.subjects);
+  if (summary.searched) {
+    const char* criterion = options.criterion == GridCriterion::kAuc ? "AUC" : "F1";
+    for (const GridPoint& point : summary.grid.points) {
+      spdlog::info("grid C={:.6g} gamma={:.6g}: {} {:.4f}", point.c, point.gamma, criterion,
+                   point.criterion);
+    }
+    std::printf("grid search: %zu points, %d subject-grouped folds, best %s %.4f\n",
+                summary.grid.points.size(), summary.grid.folds, criterion, summary.grid.criterion);
+  }
+  const std::string gamma_text = options.kernel == SvmKernel::kRbf
+                                     ? ", gamma " + std::to_string(summary.gamma)
+                                     : " (linear kernel)";
+  std::printf("model: C %.6g%s, %d support vectors%s -> %s\n", summary.c, gamma_text.c_str(),
+              model.support_vectors(), model.has_probability() ? ", probability model" : "",
+              model_path.c_str());
+  return 0;
+}
+
+const bool kRegistered =
+    RegisterCommand({"train",
+                     "descriptors.h5 -> libsvm model (grid search over C, gamma)",
+                     "cylhon train --descriptors FILE --out model.svm",
+                     [](po::options_description& options) {
+                       options.add_options()("descriptors", po::value<std::string>(),
+                                             "descriptors.h5 to train on")(
+                           "out", po::value<std::string>(), "the libsvm model file to write");
+                     },
+                     {},
+                     false,
+                     RunTrain}) &&
+    RegisterSection(SvmOptionsBinding().spec());
+
+}  // namespace
+}  // namespace cylhon::cli
