@@ -1,0 +1,62 @@
+// The paper's experiments (DESIGN §4.5, §6): one file per table/figure, each composing the stage
+// libraries (describe, classify, eval) over the candidate stores that reproduce.sh builds with the
+// CLI (simulate -> calibrate -> reconstruct). `cylhon experiment NAME --out results/NAME`.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/run_options.h"
+
+namespace cylhon {
+
+/// \brief [experiment]: where the inputs are, how models are chosen and what is reported.
+struct ExperimentOptions {
+  std::string work_dir = "cache/work";        // holds candidates/<dataset>.h5; descriptor/model caches
+  std::string train_dataset = "train";        // training candidates (the validation split comes from it)
+  std::string test_datasets = "test_hard,test_easy";  // comma list of test candidate sets
+  double validation_fraction = 0.25;          // share of training subjects held out to choose parameters
+  std::string radius_values = "0.3,0.4,0.5,0.6,0.7";  // fig9 / table1: cylinder radius sweep (m)
+  std::string polyhedra = "tetrahedron,cube,octahedron,dodecahedron,icosahedron";  // fig10 / table1
+  std::string radial_values = "3,5,7";        // table1: radial cuts sweep
+  std::string azimuth_values = "4,8,12";      // table1: azimuth cuts sweep
+  std::string axial_values = "4,8,12";        // table1: axial cuts sweep
+  std::string height_values = "1.8,2.0,2.2";  // table1: cylinder height sweep (m)
+  std::string orientation_hypotheses = "4,8,16";  // orientation: numbers of hypotheses tried
+  std::string roc_split = "test_hard";        // the split the ROC figures show (fig9, fig10, fig11)
+  bool plot = true;                           // draw roc.png with scripts/plot_roc.py (matplotlib)
+};
+const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding();
+
+/// \brief What an experiment gets from the CLI.
+struct ExperimentContext {
+  std::string name;
+  std::string out_dir;       // results/<name>
+  Config config;             // validated: [descriptor], [svm], [experiment], ...
+  std::string config_text;   // for run.ini
+  RunOptions run;
+  Shard shard;               // sweep points this process computes (1/1: all)
+};
+
+struct ExperimentEntry {
+  std::string name;
+  std::string summary;
+  std::function<void(const ExperimentContext&)> run;
+};
+
+/// \brief Every experiment, in the order `all` runs them.
+const std::vector<ExperimentEntry>& Experiments();
+/// \brief Runs one experiment by name ("all" runs each into <out_dir>/../<name>); throws
+/// cylhon::UsageError listing the names for an unknown one.
+void RunExperiment(const std::string& name, const ExperimentContext& context);
+
+// One function per paper table/figure (experiments/<name>.cpp).
+void RunTable1(const ExperimentContext& context);
+void RunFig9(const ExperimentContext& context);
+void RunFig10(const ExperimentContext& context);
+void RunFig11(const ExperimentContext& context);
+void RunOrientation(const ExperimentContext& context);
+
+}  // namespace cylhon

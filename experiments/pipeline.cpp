@@ -1,0 +1,259 @@
+#include "experiments/pipeline.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "classify/svm_model.h"
+#include "classify/training.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/rng.h"
+#include "core/version.h"
+#include "descriptor/describe.h"
+#include "eval/metrics.h"
+
+#ifndef CYLHON_SOURCE_DIR
+#define CYLHON_SOURCE_DIR "."
+#endif
+
+namespace cylhon {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Hex(uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+// Identifies a file's version: its path, size and modification time.
+std::string FileIdentity(const std::string& path) {
+  struct stat status {};
+  if (stat(path.c_str(), &status) != 0) throw Error(path + ": cannot read");
+  return path + "|" + std::to_string(status.st_size) + "|" + std::to_string(status.st_mtime);
+}
+
+const CandidateSet& LoadCandidatesOnce(const std::string& path) {
+  static std::map<std::string, CandidateSet> cache;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(path);
+  if (it == cache.end()) {
+    spdlog::info("reading {}", path);
+    it = cache.emplace(path, ReadCandidates(path)).first;
+  }
+  return it->second;
+}
+
+DescriptorSet FilterRows(const DescriptorSet& set, const std::function<bool(size_t)>& keep) {
+  DescriptorSet out;
+  out.dimension = set.dimension;
+  out.attributes = set.attributes;
+  for (size_t row = 0; row < set.rows(); ++row) {
+    if (!keep(row)) continue;
+    out.descriptors.insert(out.descriptors.end(), set.Row(row), set.Row(row) + set.dimension);
+    out.label.push_back(set.label[row]);
+    out.subject.push_back(set.subject[row]);
+    out.view.push_back(set.view[row]);
+    out.hypothesis_deg.push_back(set.hypothesis_deg[row]);
+    out.true_front.push_back(set.true_front[row]);
+    out.frontal_deg.push_back(set.frontal_deg[row]);
+    out.sample_id.push_back(set.sample_id[row]);
+    out.candidate.push_back(set.candidate[row]);
+  }
+  return out;
+}
+
+std::string SvmKey(const SvmOptions& svm) { return SvmOptionsBinding().Format(svm); }
+
+}  // namespace
+
+ExperimentSetup ExperimentSetup::From(const ExperimentContext& context) {
+  ExperimentSetup setup;
+  setup.experiment = ExperimentOptionsBinding().Parse(context.config);
+  setup.descriptor = DescriptorOptionsBinding().Parse(context.config);
+  setup.svm = SvmOptionsBinding().Parse(context.config);
+  setup.eval = EvalOptionsBinding().Parse(context.config);
+  setup.seed = static_cast<uint64_t>(context.run.seed);
+  setup.threads = context.run.threads;
+  return setup;
+}
+
+std::string CandidatesPath(const ExperimentOptions& options, const std::string& dataset) {
+  const std::string path = options.work_dir + "/candidates/" + dataset + ".h5";
+  if (!fs::exists(path)) {
+    throw Error(path + ": candidates of dataset '" + dataset +
+                "' are missing (make them with scripts/reproduce.sh, or set [experiment] work_dir)");
+  }
+  return path;
+}
+
+DescriptorSet CachedDescriptors(const ExperimentSetup& setup, const std::string& dataset,
+                                const DescriptorOptions& options) {
+  const std::string candidates_path = CandidatesPath(setup.experiment, dataset);
+  const std::string key = DescriptorOptionsBinding().Format(options) + FileIdentity(candidates_path);
+  const std::string path =
+      setup.experiment.work_dir + "/descriptors/" + dataset + "-" + Hex(StableHash(key)) + ".h5";
+  if (fs::exists(path)) return ReadDescriptors(path);
+  DescribeStats stats;
+  DescriptorSet set =
+      DescribeCandidates(LoadCandidatesOnce(candidates_path), options, {}, &stats, candidates_path);
+  spdlog::info("describe {}: {}", dataset, stats.Summary());
+  set.attributes["candidates"] = candidates_path;
+  WriteDescriptors(path, set);
+  return set;
+}
+
+DescriptorSet SubjectSplit(const DescriptorSet& set, double validation_fraction, uint64_t seed,
+                           bool validation) {
+  const uint64_t bound = static_cast<uint64_t>(validation_fraction * 1000000.0);
+  return FilterRows(set, [&](size_t row) {
+    const bool held_out = StableHash(set.subject[row], seed ^ 0x5A17ULL) % 1000000 < bound;
+    return held_out == validation;
+  });
+}
+
+DescriptorSet SelectViews(const DescriptorSet& set, bool single) {
+  return FilterRows(set, [&](size_t row) { return single ? set.view[row] >= 1 : set.view[row] == -1; });
+}
+
+SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorSet& train,
+                                 const std::string& cache_key) {
+  SvmOptions svm = setup.svm;
+  if (!svm.grid_search) return svm;
+  const std::string path = setup.experiment.work_dir + "/models/" +
+                           Hex(StableHash(cache_key + SvmKey(svm), setup.seed)) + ".grid";
+  if (fs::exists(path)) {
+    std::ifstream file(path);
+    if (file >> svm.c >> svm.gamma) {
+      svm.grid_search = false;
+      return svm;
+    }
+  }
+  spdlog::info("grid search over C x gamma ({}-fold, subject-grouped) on {} rows", svm.folds, train.rows());
+  const GridSearchResult result =
+      GridSearch(train, TrainingRows(train), svm, setup.seed, setup.threads);
+  spdlog::info("chosen C = {} gamma = {} (cross-validated criterion {:.4f})", result.c, result.gamma,
+               result.criterion);
+  std::ostringstream text;
+  text.precision(17);
+  text << result.c << " " << result.gamma << " " << result.criterion << "\n";
+  WriteTextFileAtomically(path, text.str());
+  svm.c = result.c;
+  svm.gamma = result.gamma;
+  svm.grid_search = false;
+  return svm;
+}
+
+std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const DescriptorSet& train,
+                                          const DescriptorSet& test, SvmOptions svm,
+                                          const std::string& cache_key) {
+  svm.grid_search = false;
+  const std::string path = setup.experiment.work_dir + "/models/" +
+                           Hex(StableHash(cache_key + SvmKey(svm), setup.seed)) + ".svm";
+  SvmModel model;
+  if (fs::exists(path)) {
+    model = SvmModel::Load(path);
+  } else {
+    model = SvmModel::Train(train, TrainingRows(train), SvmTrainParams::From(svm), setup.seed);
+    model.Save(path);
+  }
+  return ScoreCandidates(test, ScoreRows(model, test, setup.threads));
+}
+
+MetricsRow Summarise(const ExperimentSetup& setup, const std::vector<CandidateScore>& scores,
+                     const std::string& method, const std::string& split, const std::string& setting) {
+  std::vector<double> values;
+  std::vector<bool> is_human;
+  for (const auto& score : scores) {
+    if (score.label != 0 && score.label != 1) continue;
+    values.push_back(score.score);
+    is_human.push_back(score.label == 1);
+  }
+  const ClassificationSummary summary = SummariseClassification(
+      values, is_human, setup.eval.threshold, setup.eval.bootstrap_replicates,
+      SeedFor(setup.seed, method + split + setting), setup.eval.interval_level);
+  MetricsRow row = MakeMetricsRow(method, split, setting, summary);
+  row.Add("humans", static_cast<double>(std::count(is_human.begin(), is_human.end(), true)));
+  row.Add("objects", static_cast<double>(std::count(is_human.begin(), is_human.end(), false)));
+  return row;
+}
+
+LabelledRoc Roc(const std::vector<CandidateScore>& scores, const std::string& method,
+                const std::string& split, const std::string& setting) {
+  std::vector<double> values;
+  std::vector<bool> is_human;
+  for (const auto& score : scores) {
+    if (score.label != 0 && score.label != 1) continue;
+    values.push_back(score.score);
+    is_human.push_back(score.label == 1);
+  }
+  return {method, split, setting, RocCurve(values, is_human)};
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ',')) {
+    const auto begin = part.find_first_not_of(" \t");
+    if (begin == std::string::npos) continue;
+    parts.push_back(part.substr(begin, part.find_last_not_of(" \t") - begin + 1));
+  }
+  return parts;
+}
+
+std::string Fixed3(double value) {
+  if (std::isnan(value)) return "n/a";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3f", value);
+  return buffer;
+}
+
+std::string MetricsMarkdown(const std::vector<MetricsRow>& rows) {
+  std::string text = "| method | split | setting | precision | recall | F | AUC |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    text += "| " + row.method + " | " + row.split + " | " + row.setting + " | " + Fixed3(row.precision) +
+            " | " + Fixed3(row.recall) + " | " + Fixed3(row.f1) + " | " + Fixed3(row.auc) + " |\n";
+  }
+  return text;
+}
+
+void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
+                  const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
+                  const std::string& table_markdown, const std::string& roc_title) {
+  const std::string dir = context.out_dir;
+  WriteMetricsCsv(dir + "/metrics.csv", rows);
+  std::string run_ini = "# what produced these results: cylhon experiment " + context.name + "\n" +
+                        "# effective options\n[run]\nseed = " + std::to_string(context.run.seed) +
+                        "\n[experiment]\n" + ExperimentOptionsBinding().Format(setup.experiment) +
+                        "[descriptor]\n" + DescriptorOptionsBinding().Format(setup.descriptor) +
+                        "[svm]\n" + SvmOptionsBinding().Format(setup.svm) +
+                        "[eval]\n" + EvalOptionsBinding().Format(setup.eval) +
+                        "# the config as given (files + --set)\n";
+  std::istringstream given(context.config_text);
+  for (std::string line; std::getline(given, line);) run_ini += "#   " + line + "\n";
+  WriteTextFileAtomically(dir + "/run.ini", run_ini);
+  WriteTextFileAtomically(dir + "/commit.txt", std::string("cylhon ") + Version() + " commit " + GitCommit() + "\n");
+  WriteTextFileAtomically(dir + "/table.md", table_markdown);
+  if (curves.empty()) return;
+  WriteRocCsv(dir + "/roc.csv", curves);
+  if (!setup.experiment.plot) return;
+  const std::string script = std::string(CYLHON_SOURCE_DIR) + "/scripts/plot_roc.py";
+  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "/roc.csv' '" + dir +
+                              "/roc.png' '" + roc_title + "'";
+  if (std::system(command.c_str()) != 0) throw Error(dir + "/roc.png: plotting failed (" + command + ")");
+}
+
+}  // namespace cylhon

@@ -1,0 +1,73 @@
+// The shared steps of the experiments: cached descriptors, subject-disjoint validation split,
+// cached models, scoring and the result files. Descriptors and models are cached under
+// <work_dir> by a hash of everything that determines them, so rerunning a sweep recomputes nothing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "classify/candidate_scores.h"
+#include "classify/svm_options.h"
+#include "descriptor/descriptor.h"
+#include "eval/eval_options.h"
+#include "eval/result_writers.h"
+#include "experiments/experiment.h"
+#include "io/stores.h"
+
+namespace cylhon {
+
+/// \brief The options every experiment starts from: [experiment], [descriptor], [svm], [eval].
+struct ExperimentSetup {
+  ExperimentOptions experiment;
+  EvalOptions eval;
+  DescriptorOptions descriptor;
+  SvmOptions svm;
+  uint64_t seed = 1;
+  int threads = 1;
+  static ExperimentSetup From(const ExperimentContext& context);
+};
+
+/// \brief <work_dir>/candidates/<dataset>.h5; throws naming it (and how to make it) when absent.
+std::string CandidatesPath(const ExperimentOptions& options, const std::string& dataset);
+
+/// \brief The descriptors of a dataset's candidates under `options`, from the cache when present.
+DescriptorSet CachedDescriptors(const ExperimentSetup& setup, const std::string& dataset,
+                                const DescriptorOptions& options);
+
+/// \brief Rows of `set` whose subject is (validation = true) or is not in the validation subjects:
+/// a subject-disjoint split of the training data chosen by a hash of the subject id and the seed.
+DescriptorSet SubjectSplit(const DescriptorSet& set, double validation_fraction, uint64_t seed,
+                           bool validation);
+/// \brief Only rows of the given views (-1 CPC; >= 1 single views when `single` is true).
+DescriptorSet SelectViews(const DescriptorSet& set, bool single);
+
+/// \brief C and γ from a subject-grouped grid search on `train`, cached by `cache_key`.
+SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorSet& train,
+                                 const std::string& cache_key);
+
+/// \brief Scores of every (candidate, view) of `test` under a model trained on `train` with `svm`
+/// (grid search off: C and γ as given), the model cached by `cache_key`.
+std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const DescriptorSet& train,
+                                          const DescriptorSet& test, SvmOptions svm,
+                                          const std::string& cache_key);
+
+/// \brief Metrics of labelled scores (label 0/1; remnants left out) at the threshold, with intervals.
+MetricsRow Summarise(const ExperimentSetup& setup, const std::vector<CandidateScore>& scores,
+                     const std::string& method, const std::string& split, const std::string& setting);
+LabelledRoc Roc(const std::vector<CandidateScore>& scores, const std::string& method,
+                const std::string& split, const std::string& setting);
+
+/// \brief Writes metrics.csv, roc.csv (when curves are given), table.md, run.ini, commit.txt and,
+/// when plotting is on and curves exist, roc.png (scripts/plot_roc.py) into context.out_dir.
+void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
+                  const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
+                  const std::string& table_markdown, const std::string& roc_title);
+
+/// \brief "a,b,c" -> {"a","b","c"} (trimmed, empties dropped).
+std::vector<std::string> SplitList(const std::string& text);
+/// \brief A markdown table of rows' fixed columns (method, split, setting, P, R, F, AUC).
+std::string MetricsMarkdown(const std::vector<MetricsRow>& rows);
+/// \brief Formats a value with 3 decimals (NaN as "n/a").
+std::string Fixed3(double value);
+
+}  // namespace cylhon

@@ -1,0 +1,153 @@
+// The experiment layer end to end on small generated candidate stores: `cylhon experiment orientation`
+// and `fig9` read candidates/<dataset>.h5, describe, train, score and write results/ as DESIGN §4.5.
+// The clouds are generated shapes (a person-like body with a forward-facing feature, boxes), enough to
+// check the plumbing and that a separable problem comes out separated; paper-scale runs are for
+// `make reproduce`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "core/rng.h"
+#include "io/stores.h"
+#include "support/temp_dir.h"
+
+namespace cylhon {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void AddPoint(Candidate* c, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double yaw, double x, double y) {
+  const Eigen::Matrix3d rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d pw = rz * p + Eigen::Vector3d(x, y, 0);
+  c->points_in_world.push_back(pw.cast<float>());
+  c->normals_in_world.push_back((rz * n).normalized().cast<float>());
+}
+
+// A body: elliptic torso + legs (wide across y), a head, and feet + nose pointing forward (+x).
+Candidate Person(Rng& rng, double yaw_deg, const std::string& subject, const std::string& sample) {
+  Candidate c;
+  std::uniform_real_distribution<double> u(0, 1);
+  const double yaw = yaw_deg * kPi / 180, x = 0.2 * (u(rng) - 0.5), y = 0.2 * (u(rng) - 0.5);
+  const double girth = 0.9 + 0.2 * u(rng);
+  for (int i = 0; i < 3000; ++i) {
+    const double t = 2 * kPi * u(rng), z = 0.1 + 1.45 * u(rng);
+    const double a = 0.12 * girth, b = 0.22 * girth;
+    AddPoint(&c, {a * std::cos(t), b * std::sin(t), z}, {std::cos(t) / a, std::sin(t) / b, 0}, yaw, x, y);
+  }
+  for (int i = 0; i < 800; ++i) {
+    const double t = 2 * kPi * u(rng), p = kPi * u(rng);
+    const Eigen::Vector3d n(std::sin(p) * std::cos(t), std::sin(p) * std::sin(t), std::cos(p));
+    AddPoint(&c, Eigen::Vector3d(0, 0, 1.7) + 0.11 * n, n, yaw, x, y);
+  }
+  for (int i = 0; i < 600; ++i) {  // feet and nose: forward-facing surfaces
+    const bool foot = i < 400;
+    const Eigen::Vector3d p = foot ? Eigen::Vector3d(0.12 + 0.15 * u(rng), 0.2 * (u(rng) - 0.5), 0.08 * u(rng))
+                                   : Eigen::Vector3d(0.11 + 0.04 * u(rng), 0.04 * (u(rng) - 0.5), 1.68 + 0.04 * u(rng));
+    AddPoint(&c, p, foot ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(1, 0, 0), yaw, x, y);
+  }
+  c.view = -1;
+  c.label = 1;
+  c.subject = subject;
+  c.sample_id = sample;
+  c.frontal_deg = static_cast<float>(yaw_deg);
+  return c;
+}
+
+Candidate Box(Rng& rng, const std::string& subject, const std::string& sample) {
+  Candidate c;
+  std::uniform_real_distribution<double> u(0, 1);
+  const Eigen::Vector3d size(0.3 + 0.5 * u(rng), 0.3 + 0.5 * u(rng), 0.5 + 1.3 * u(rng));
+  const double yaw = 2 * kPi * u(rng);
+  for (int i = 0; i < 4000; ++i) {
+    const int face = static_cast<int>(u(rng) * 5);  // 4 sides + top
+    Eigen::Vector3d p(size.x() * (u(rng) - 0.5), size.y() * (u(rng) - 0.5), size.z() * u(rng)), n;
+    if (face == 4) { p.z() = size.z(); n = {0, 0, 1}; }
+    else {
+      const int axis = face / 2;
+      const double sign = face % 2 ? 1 : -1;
+      p[axis] = sign * size[axis] / 2;
+      n = Eigen::Vector3d::Zero();
+      n[axis] = sign;
+    }
+    AddPoint(&c, p, n, yaw, 0, 0);
+  }
+  c.view = -1;
+  c.label = 0;
+  c.subject = subject;
+  c.sample_id = sample;
+  return c;
+}
+
+CandidateSet MakeSet(uint64_t seed, int subjects, int per_subject, const std::string& prefix) {
+  CandidateSet set;
+  Rng rng(seed);
+  std::uniform_real_distribution<double> angle(0, 360);
+  int frame = 0;
+  for (int s = 0; s < subjects; ++s) {
+    for (int k = 0; k < per_subject; ++k, ++frame) {
+      set.candidates.push_back(Person(rng, angle(rng), prefix + "person" + std::to_string(s), "s/" + std::to_string(frame)));
+      set.candidates.push_back(Box(rng, prefix + "box" + std::to_string(s), "s/" + std::to_string(frame) + "b"));
+    }
+  }
+  return set;
+}
+
+std::string Cylhon(const std::string& experiment) {
+  return std::string(CYLHON_BINARY) + " experiment " + experiment;
+}
+
+TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
+  testing::TempDir dir("experiments");
+  const std::string work = dir.File("work");
+  WriteCandidates(work + "/candidates/train.h5", MakeSet(11, 8, 5, "train_"));
+  WriteCandidates(work + "/candidates/test_hard.h5", MakeSet(12, 4, 5, "test_"));
+  const std::string common = " --quiet --set experiment.work_dir=" + work +
+                             " --set experiment.test_datasets=test_hard --set eval.bootstrap_replicates=50"
+                             " --set svm.c_grid=1,16 --set svm.gamma_grid=log2:-7:-7:1 --set svm.folds=2"
+                             " --set experiment.orientation_hypotheses=4 --set experiment.radius_values=0.4,0.5";
+  std::string output;
+  ASSERT_EQ(testing::RunCommand(Cylhon("orientation") + common + " --out " + dir.File("results/orientation"), &output), 0) << output;
+  ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + common + " --out " + dir.File("results/fig9"), &output), 0) << output;
+  for (const char* file : {"orientation/metrics.csv", "orientation/table.md", "orientation/run.ini", "orientation/commit.txt",
+                           "fig9/metrics.csv", "fig9/roc.csv", "fig9/roc.png", "fig9/table.md"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.File(std::string("results/") + file))) << file;
+  }
+  std::ifstream metrics(dir.File("results/orientation/metrics.csv"));
+  std::string header, row;
+  std::getline(metrics, header);
+  std::getline(metrics, row);
+  EXPECT_EQ(header.rfind("method,split,setting,precision,recall,f1,auc", 0), 0u) << header;
+  for (const char* column : {"hypotheses", "correct", "off90", "off180", "mean_abs_err_deg"}) {
+    EXPECT_NE(header.find(column), std::string::npos) << column;
+  }
+  // Columns: method,split,setting,precision,recall,f1,auc,... — the generated classes are separable.
+  std::stringstream fields(row);
+  std::vector<std::string> values;
+  for (std::string field; std::getline(fields, field, ',');) values.push_back(field);
+  ASSERT_GE(values.size(), 7u);
+  EXPECT_GT(std::stod(values[6]), 0.95) << row;
+  // A rerun recomputes nothing: the descriptor and model caches are reused, results are identical.
+  std::stringstream first;
+  first << std::ifstream(dir.File("results/fig9/metrics.csv")).rdbuf();
+  ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + common + " --out " + dir.File("results/fig9"), &output), 0) << output;
+  std::stringstream second;
+  second << std::ifstream(dir.File("results/fig9/metrics.csv")).rdbuf();
+  EXPECT_EQ(first.str(), second.str());
+}
+
+TEST(Experiments, MissingCandidatesNameTheFile) {
+  testing::TempDir dir("experiments_missing");
+  std::string output;
+  EXPECT_EQ(testing::RunCommand(std::string(CYLHON_BINARY) + " experiment table1 --set experiment.work_dir=" +
+                                    dir.File("nowhere") + " --out " + dir.File("out"), &output), 1) << output;
+  EXPECT_NE(output.find("nowhere/candidates/train.h5"), std::string::npos) << output;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out/metrics.csv")));
+}
+
+}  // namespace
+}  // namespace cylhon
