@@ -1,0 +1,74 @@
+// cylhon describe --candidates FILE --out descriptors.h5: the cylindrical HON descriptor of every
+// candidate (paper §2.2, eq. 5-8), one row per (candidate, view, hypothesis) plus the true-front
+// rows of the humans (DESIGN §4.4). Shardable: shard K/N describes the candidates i it owns. Owns
+// [descriptor].
+#include <chrono>
+#include <cstdio>
+
+#include "cli/command.h"
+#include "core/log.h"
+#include "descriptor/describe.h"
+#include "io/stores.h"
+
+namespace cylhon::cli {
+namespace {
+
+int RunDescribe(const CommandContext& context) {
+  const std::string candidates_path = RequiredArg(context, "candidates");
+  const std::string out_path = RequiredArg(context, "out");
+  const DescriptorOptions options = DescriptorOptionsBinding().Parse(context.config);
+  const CandidateSet candidates = ReadCandidates(candidates_path);
+  spdlog::info("describe: {} candidates from {} (shard {}), D = {}", candidates.candidates.size(),
+               candidates_path, context.shard.ToString(), options.dimension());
+
+  const auto start = std::chrono::steady_clock::now();
+  DescribeStats stats;
+  const Shard shard = context.shard;
+  DescriptorSet set = DescribeCandidates(
+      candidates, options, [shard](size_t i) { return shard.Owns(i); }, &stats, candidates_path);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Provenance: the descriptor options (from DescribeCandidates), the effective config, the input.
+  set.attributes["config"] = context.config_text;
+  set.attributes["source_candidates"] = candidates_path;
+  set.attributes["shard"] = context.shard.ToString();
+  for (const auto& [key, value] : candidates.attributes) {
+    if (key != "cylhon_store") set.attributes["candidates." + key] = value;
+  }
+  WriteDescriptors(out_path, set);
+
+  spdlog::info("describe: {}", stats.Summary());
+  if (stats.skipped_too_few > 0) {
+    spdlog::warn(
+        "describe: {} candidates skipped with fewer than {} valid points inside the cylinder",
+        stats.skipped_too_few, options.min_points);
+  }
+  if (stats.humans_without_front > 0) {
+    spdlog::warn("describe: {} humans have no frontal_deg: no true-front row for them",
+                 stats.humans_without_front);
+  }
+  std::printf(
+      "%lld rows of dimension %d from %lld of %lld candidates (%.1f ms per candidate) -> %s\n",
+      static_cast<long long>(set.rows()), set.dimension, static_cast<long long>(stats.described),
+      static_cast<long long>(stats.candidates),
+      stats.described > 0 ? 1000.0 * seconds / double(stats.described) : 0.0, out_path.c_str());
+  return 0;
+}
+
+const bool kRegistered =
+    RegisterCommand({"describe",
+                     "candidates.h5 -> cylindrical HON descriptors (descriptors.h5)",
+                     "cylhon describe --candidates FILE --out descriptors.h5 [--shard K/N]",
+                     [](po::options_description& options) {
+                       options.add_options()("candidates", po::value<std::string>(),
+                                             "candidates.h5 written by cylhon reconstruct")(
+                           "out", po::value<std::string>(), "the descriptors.h5 to write");
+                     },
+                     {},
+                     true,
+                     RunDescribe}) &&
+    RegisterSection(DescriptorOptionsBinding().spec());
+
+}  // namespace
+}  // namespace cylhon::cli
