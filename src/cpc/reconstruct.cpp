@@ -1,0 +1,295 @@
+// The reconstruction pipeline (paper §2.1) composed from its stages (stages.h), the label matching
+// and the recording reader.
+#include "cpc/reconstruct.h"
+
+#include <ctime>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <algorithm>
+#include <map>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/version.h"
+#include "cpc/stages.h"
+#include "io/oni.h"
+
+namespace cylhon {
+namespace {
+
+// Stage times are CPU time of the process (the goal is per core; wall time on a shared machine lies).
+using Clock = std::clock_t;
+Clock Now() { return std::clock(); }
+double MsSince(Clock start) { return 1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
+
+Candidate MakeCandidate(const OrientedCloud& cloud, int view) {
+  Candidate candidate;
+  candidate.points_in_world = cloud.points;
+  candidate.normals_in_world = cloud.normals;
+  candidate.view = view;
+  return candidate;
+}
+
+// Height (z extent and top) and footprint diameter (twice the largest horizontal distance from the
+// centroid) of a cluster in the floor-aligned world.
+struct ClusterShape {
+  double top_m = 0;
+  double height_m = 0;
+  double footprint_m = 0;
+};
+
+ClusterShape ShapeOf(const std::vector<Eigen::Vector3f>& points) {
+  ClusterShape shape;
+  float z_min = std::numeric_limits<float>::max(), z_max = -std::numeric_limits<float>::max();
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const auto& point : points) {
+    z_min = std::min(z_min, point.z());
+    z_max = std::max(z_max, point.z());
+    centroid += point.head<2>().cast<double>();
+  }
+  centroid /= static_cast<double>(points.size());
+  double radius_m = 0;
+  for (const auto& point : points) {
+    radius_m = std::max(radius_m, (point.head<2>().cast<double>() - centroid).norm());
+  }
+  shape.top_m = z_max;
+  shape.height_m = z_max - z_min;
+  shape.footprint_m = 2 * radius_m;
+  return shape;
+}
+
+}  // namespace
+
+const OptionsBinding<ReconstructOptions>& ReconstructOptionsBinding() {
+  static const auto* binding = [] {
+    using O = ReconstructOptions;
+    auto* b = new OptionsBinding<O>(
+        "reconstruct", "depth -> per-view normals -> CPC (eq. 4) -> plane removal -> clusters");
+    b->Int("pixel_stride", &O::pixel_stride, 1, 16, "use every n-th pixel in u and v (1 = all)")
+        .Real("min_depth_m", &O::min_depth_m, 0.0, 20.0, "depth readings nearer are dropped (m)")
+        .Real("max_depth_m", &O::max_depth_m, 0.1, 20.0, "depth readings farther are dropped (m)")
+        .Choice("normal_method", &O::normal_method,
+                {{"integral_average_gradient", NormalMethod::kIntegralAverageGradient},
+                 {"integral_covariance", NormalMethod::kIntegralCovariance},
+                 {"knn", NormalMethod::kKnnPlaneFit}},
+                "per-view normals: integral images (two variants) or k-nearest-neighbour plane fit")
+        .Real("normal_smoothing_px", &O::normal_smoothing_px, 1.0, 100.0,
+              "integral images: window size (pixels of the strided image)")
+        .Real("max_depth_change", &O::max_depth_change, 0.001, 1.0,
+              "integral images: depth-change factor marking an edge")
+        .Int("normal_k", &O::normal_k, 3, 200, "knn: neighbours per point")
+        .Real("voxel_size_m", &O::voxel_size_m, 0.0, 1.0,
+              "per-view voxel downsampling in the world (m, 0 = none)")
+        .Flag("estimate_floor", &O::estimate_floor,
+              "find the floor (largest near-horizontal plane) and put z = 0 there (one real Kinect)")
+        .Real("floor_max_tilt_deg", &O::floor_max_tilt_deg, 0.0, 90.0,
+              "floor estimate: normal within this angle of the up guess (-y of Kinect 1)")
+        .Choice("plane_model", &O::plane_model,
+                {{"any", PlaneModel::kAny}, {"floor_and_walls", PlaneModel::kFloorAndWalls}},
+                "planes removed: any orientation, or horizontal/vertical only")
+        .Real("plane_distance_m", &O::plane_distance_m, 0.001, 1.0, "RANSAC inlier distance (m)")
+        .Int("plane_min_points", &O::plane_min_points, 3, 100000000,
+             "remove planes while one holds at least this many (downsampled) points")
+        .Int("max_planes", &O::max_planes, 0, 100, "at most this many planes removed per frame")
+        .Real("plane_axis_tolerance_deg", &O::plane_axis_tolerance_deg, 0.0, 90.0,
+              "floor_and_walls: allowed tilt from horizontal/vertical (deg)")
+        .Int("ransac_iterations", &O::ransac_iterations, 1, 100000, "RANSAC iterations per search")
+        .Int("ransac_max_samples", &O::ransac_max_samples, 100, 100000000,
+             "a plane is searched on at most this many spread points")
+        .Real("cluster_tolerance_m", &O::cluster_tolerance_m, 0.001, 1.0,
+              "Euclidean clustering: neighbour distance (m)")
+        .Int("cluster_min_points", &O::cluster_min_points, 1, 100000000,
+             "clusters with fewer points are dropped")
+        .Int("cluster_max_points", &O::cluster_max_points, 1, 2000000000,
+             "clusters with more points are dropped")
+        .Real("cluster_plane_distance_m", &O::cluster_plane_distance_m, 0.001, 1.0,
+              "planarity test: inlier distance (m)")
+        .Real("max_planar_ratio", &O::max_planar_ratio, 0.0, 1.0,
+              "clusters with a larger fraction of plane inliers are dropped")
+        .Real("min_height_m", &O::min_height_m, 0.0, 10.0,
+              "clusters whose top is lower above the floor are dropped (m)")
+        .Real("max_height_m", &O::max_height_m, 0.0, 10.0, "clusters taller (z extent) are dropped (m)")
+        .Real("min_footprint_m", &O::min_footprint_m, 0.0, 10.0,
+              "clusters with a smaller horizontal diameter are dropped (m)")
+        .Real("max_footprint_m", &O::max_footprint_m, 0.0, 10.0,
+              "clusters with a larger horizontal diameter are dropped (m)")
+        .Int("min_view_points", &O::min_view_points, 1, 100000000,
+             "a Kinect's part of a candidate is stored when it has at least this many points")
+        .Real("label_margin_m", &O::label_margin_m, 0.0, 5.0,
+              "label matching: centroid within the footprint radius + this margin (m)")
+        .Check([](const O& options) -> std::string {
+          if (options.min_depth_m >= options.max_depth_m) return "min_depth_m must be < max_depth_m";
+          if (options.min_height_m > options.max_height_m) return "min_height_m must be <= max_height_m";
+          if (options.min_footprint_m > options.max_footprint_m) {
+            return "min_footprint_m must be <= max_footprint_m";
+          }
+          if (options.cluster_min_points > options.cluster_max_points) {
+            return "cluster_min_points must be <= cluster_max_points";
+          }
+          return "";
+        });
+    return b;
+  }();
+  return *binding;
+}
+
+double FrameReport::TotalMs() const {
+  return back_projection_ms + normals_ms + fusion_ms + plane_removal_ms + clustering_ms;
+}
+
+std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& views,
+                                             const Calibration& calibration,
+                                             const ReconstructOptions& options,
+                                             FrameReport* report) {
+  if (views.size() != calibration.kinects.size()) {
+    throw Error("frame: " + std::to_string(views.size()) + " views but the calibration has " +
+                std::to_string(calibration.kinects.size()) + " Kinects");
+  }
+  FrameReport local_report;
+  FrameReport& stats = report ? *report : local_report;
+
+  // Per-view normals in each camera frame, oriented towards that camera.
+  auto start = Now();
+  std::vector<OrientedCloud> oriented(views.size());
+  for (size_t k = 0; k < views.size(); ++k) {
+    const OrganizedView strided = Subsample(views[k], options.pixel_stride);
+    size_t valid = 0;
+    for (const auto& point : strided.points_in_camera) valid += std::isfinite(point.z()) ? 1 : 0;
+    stats.valid_points += valid;
+    oriented[k] = EstimateViewNormals(strided, static_cast<int>(k), options, &stats.degenerate_normals);
+  }
+  stats.normals_ms += MsSince(start);
+
+  // eq. 4: every view into the world, voxel-downsampled per Kinect.
+  start = Now();
+  OrientedCloud cpc;
+  for (size_t k = 0; k < views.size(); ++k) {
+    TransformCloud(calibration.kinects[k].world_from_kinect, &oriented[k]);
+    cpc.Append(VoxelDownsample(oriented[k], options.voxel_size_m));
+  }
+  stats.fusion_ms += MsSince(start);
+  stats.fused_points = cpc.size();
+
+  start = Now();
+  if (options.estimate_floor && cpc.size() >= 3) {
+    // One real Kinect: the calibration does not fix the floor. Up is guessed as Kinect 1's −y axis.
+    const Rigid3& world_from_kinect = calibration.kinects[0].world_from_kinect;
+    const Eigen::Vector3d up_guess = world_from_kinect.RotationMatrix() * Eigen::Vector3d(0, -1, 0);
+    const Rigid3 aligned_from_world =
+        EstimateFloorAlignment(cpc.points, up_guess, world_from_kinect.translation, options);
+    TransformCloud(aligned_from_world, &cpc);
+  }
+  const OrientedCloud remaining = RemovePlanes(cpc, options, &stats.planes_removed);
+  stats.plane_removal_ms += MsSince(start);
+  stats.points_after_planes = remaining.size();
+
+  start = Now();
+  std::vector<FrameCandidate> candidates;
+  for (const auto& indices : EuclideanClusters(remaining.points, options)) {
+    ++stats.clusters_found;
+    const OrientedCloud cluster = remaining.Select(indices);
+    const ClusterShape shape = ShapeOf(cluster.points);
+    const bool size_ok = shape.top_m >= options.min_height_m && shape.height_m <= options.max_height_m &&
+                         shape.footprint_m >= options.min_footprint_m &&
+                         shape.footprint_m <= options.max_footprint_m;
+    const double planar_ratio = size_ok ? PlanarRatio(cluster.points, options) : 0.0;
+    if (!size_ok || planar_ratio > options.max_planar_ratio) {
+      spdlog::debug("cluster of {} points rejected: top {:.2f} m, height {:.2f} m, footprint {:.2f} m, "
+                    "planar ratio {:.2f}", cluster.size(), shape.top_m, shape.height_m,
+                    shape.footprint_m, planar_ratio);
+      ++stats.clusters_rejected;
+      continue;
+    }
+    FrameCandidate candidate;
+    candidate.cpc = MakeCandidate(cluster, -1);
+    for (size_t k = 0; k < views.size(); ++k) {
+      std::vector<int> seen;
+      for (size_t i = 0; i < cluster.size(); ++i) {
+        if (cluster.kinect[i] == static_cast<int8_t>(k)) seen.push_back(static_cast<int>(i));
+      }
+      if (static_cast<int>(seen.size()) < options.min_view_points) continue;
+      candidate.views.push_back(MakeCandidate(cluster.Select(seen), static_cast<int>(k) + 1));
+    }
+    candidates.push_back(std::move(candidate));
+  }
+  stats.clustering_ms += MsSince(start);
+  return candidates;
+}
+
+std::vector<FrameCandidate> ReconstructDepthFrame(const std::vector<DepthImage>& depths,
+                                                  const Calibration& calibration,
+                                                  const ReconstructOptions& options,
+                                                  FrameReport* report) {
+  if (depths.size() != calibration.kinects.size()) {
+    throw Error("frame: " + std::to_string(depths.size()) + " depth images but the calibration has " +
+                std::to_string(calibration.kinects.size()) + " Kinects");
+  }
+  const auto start = Now();
+  std::vector<OrganizedView> views;
+  views.reserve(depths.size());
+  for (size_t k = 0; k < depths.size(); ++k) {
+    views.push_back(BackProjectDepth(depths[k], calibration.kinects[k].intrinsics, options.min_depth_m,
+                                     options.max_depth_m));
+  }
+  const double back_projection_ms = MsSince(start);
+  FrameReport local_report;
+  FrameReport& stats = report ? *report : local_report;
+  auto candidates = ReconstructFrame(views, calibration, options, &stats);
+  stats.back_projection_ms += back_projection_ms;
+  return candidates;
+}
+
+void MatchLabels(std::vector<FrameCandidate>* candidates, const std::vector<FrameLabel>& labels,
+                 const std::string& sample_id, const ReconstructOptions& options) {
+  // Every (candidate, label) pair whose footprint test passes; each label then goes to at most one
+  // candidate — the largest — so a split cluster leaves its smaller parts as remnants.
+  struct Pair {
+    size_t candidate;
+    size_t label;
+    size_t points;
+    double distance_m;
+  };
+  std::vector<Pair> pairs;
+  for (size_t c = 0; c < candidates->size(); ++c) {
+    const auto& points = (*candidates)[c].cpc.points_in_world;
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (const auto& point : points) centroid += point.head<2>().cast<double>();
+    if (!points.empty()) centroid /= static_cast<double>(points.size());
+    for (size_t l = 0; l < labels.size(); ++l) {
+      const FrameLabel& label = labels[l];
+      if (label.label_class != "human" && label.label_class != "object") continue;
+      const double distance_m = (centroid - Eigen::Vector2d(label.x_m, label.y_m)).norm();
+      if (distance_m <= label.radius_m + options.label_margin_m) {
+        pairs.push_back({c, l, points.size(), distance_m});
+      }
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.points != b.points ? a.points > b.points : a.distance_m < b.distance_m;
+  });
+  std::vector<const FrameLabel*> label_of(candidates->size(), nullptr);
+  std::vector<char> label_used(labels.size(), 0);
+  for (const Pair& pair : pairs) {
+    if (label_of[pair.candidate] || label_used[pair.label]) continue;
+    label_of[pair.candidate] = &labels[pair.label];
+    label_used[pair.label] = 1;
+  }
+  for (size_t c = 0; c < candidates->size(); ++c) {
+    const FrameLabel* best = label_of[c];
+    auto apply = [&](Candidate& target) {
+      target.sample_id = sample_id;
+      target.label = -1;
+      target.subject.clear();
+      target.frontal_deg = NAN;
+      if (!best) return;
+      target.label = best->label_class == "human" ? 1 : 0;
+      target.subject = best->subject;
+      target.frontal_deg = static_cast<float>(best->frontal_deg);
+    };
+    apply((*candidates)[c].cpc);
+    for (Candidate& view : (*candidates)[c].views) apply(view);
+  }
+}
+
+}  // namespace cylhon

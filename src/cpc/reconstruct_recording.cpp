@@ -1,0 +1,179 @@
+// Reconstruct(): every frame of a recording (DESIGN §4.3) through ReconstructFrame into a CandidateSet.
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/version.h"
+#include "cpc/reconstruct.h"
+#include "cpc/stages.h"
+#include "io/oni.h"
+
+namespace cylhon {
+namespace {
+
+namespace fs = std::filesystem;
+
+void RequireFile(const std::string& path, int kinect_count) {
+  if (!fs::is_regular_file(path)) {
+    throw Error(path + ": missing (the recording has kinect_count = " + std::to_string(kinect_count) +
+                ", every Kinect needs its file)");
+  }
+}
+
+// Runs one frame and appends its candidates (CPC then per-view clouds) to `set`.
+struct FrameSink {
+  const Calibration& calibration;
+  const ReconstructOptions& options;
+  const std::map<std::string, std::vector<FrameLabel>>& labels_by_sample;
+  CandidateSet* set;
+  int frames = 0;
+  int labelled_frames = 0;
+  int labelled_frames_with_one_match = 0;
+  FrameReport totals;
+
+  void Add(const std::string& sample_id, std::vector<FrameCandidate> candidates,
+           const FrameReport& report) {
+    const auto found = labels_by_sample.find(sample_id);
+    static const std::vector<FrameLabel> kNoLabels;
+    const std::vector<FrameLabel>& labels = found == labels_by_sample.end() ? kNoLabels : found->second;
+    MatchLabels(&candidates, labels, sample_id, options);
+    ++frames;
+    bool labelled = false;
+    for (const auto& label : labels) labelled |= label.label_class == "human" || label.label_class == "object";
+    int matched = 0;
+    for (const auto& candidate : candidates) matched += candidate.cpc.label >= 0 ? 1 : 0;
+    if (labelled) {
+      ++labelled_frames;
+      if (matched == 1) {
+        ++labelled_frames_with_one_match;
+      } else {
+        spdlog::warn("{}: {} candidates matched to its label (expected 1), {} candidates in all",
+                     sample_id, matched, candidates.size());
+      }
+    }
+    spdlog::debug("{}: {} candidates, {} planes, {:.1f} ms", sample_id, candidates.size(),
+                  report.planes_removed, report.TotalMs());
+    totals.back_projection_ms += report.back_projection_ms;
+    totals.normals_ms += report.normals_ms;
+    totals.fusion_ms += report.fusion_ms;
+    totals.plane_removal_ms += report.plane_removal_ms;
+    totals.clustering_ms += report.clustering_ms;
+    totals.degenerate_normals += report.degenerate_normals;
+    for (auto& candidate : candidates) {
+      set->candidates.push_back(std::move(candidate.cpc));
+      for (auto& view : candidate.views) set->candidates.push_back(std::move(view));
+    }
+  }
+};
+
+std::string FrameSampleId(const std::string& session, int frame) {
+  FrameLabel label;
+  label.session = session;
+  label.frame = frame;
+  return label.SampleId();
+}
+
+}  // namespace
+
+CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& calibration,
+                         const ReconstructOptions& options, const Shard& shard,
+                         const std::string& calibration_name) {
+  const RecordingInfo info = ReadRecordingInfo(recording_dir);
+  CheckKinectCount(calibration, info.kinect_count, calibration_name);
+  if (!info.has_oni && !info.has_pcd) {
+    throw Error(RecordingIniPath(recording_dir) + ": neither has_oni nor has_pcd is true");
+  }
+  std::map<std::string, std::vector<FrameLabel>> labels_by_sample;
+  const std::string labels_path = recording_dir + "/labels.csv";
+  if (fs::is_regular_file(labels_path)) {
+    for (const FrameLabel& label : ReadLabels(labels_path)) {
+      labels_by_sample[label.SampleId()].push_back(label);
+    }
+  } else {
+    spdlog::warn("{}: no labels; every candidate is a background remnant (label -1)", labels_path);
+  }
+
+  CandidateSet set;
+  FrameSink sink{calibration, options, labels_by_sample, &set, 0, 0, 0, FrameReport()};
+  const int kinects = info.kinect_count;
+  size_t frame_number = 0;  // across sessions, for the shard
+  for (const std::string& session : info.sessions) {
+    if (info.has_oni) {
+      std::vector<std::vector<OniFrame>> frames(kinects);
+      for (int k = 0; k < kinects; ++k) {
+        const std::string path = SessionOniPath(recording_dir, session, k + 1);
+        RequireFile(path, kinects);
+        OniStreamInfo stream;
+        frames[k] = ReadOni(path, &stream);
+        const Intrinsics& intrinsics = calibration.kinects[k].intrinsics;
+        if (stream.width != intrinsics.width || stream.height != intrinsics.height) {
+          throw Error(path + ": depth stream is " + std::to_string(stream.width) + "x" +
+                      std::to_string(stream.height) + " but " + calibration_name + " says " +
+                      std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height));
+        }
+        if (frames[k].size() != frames[0].size()) {
+          throw Error(path + ": " + std::to_string(frames[k].size()) + " frames but kinect1.oni has " +
+                      std::to_string(frames[0].size()));
+        }
+      }
+      for (size_t f = 0; f < frames[0].size(); ++f, ++frame_number) {
+        if (!shard.Owns(frame_number)) continue;
+        std::vector<DepthImage> depths(kinects);
+        for (int k = 0; k < kinects; ++k) {
+          depths[k].width = calibration.kinects[k].intrinsics.width;
+          depths[k].height = calibration.kinects[k].intrinsics.height;
+          depths[k].depth_mm = std::move(frames[k][f].depth_mm);
+          frames[k][f].rgb.clear();
+        }
+        FrameReport report;
+        auto candidates = ReconstructDepthFrame(depths, calibration, options, &report);
+        sink.Add(FrameSampleId(session, static_cast<int>(f)), std::move(candidates), report);
+      }
+    } else {
+      int frame_count = 0;
+      while (fs::is_regular_file(SessionPcdPath(recording_dir, session, 1, frame_count))) ++frame_count;
+      if (frame_count == 0) RequireFile(SessionPcdPath(recording_dir, session, 1, 0), kinects);
+      for (int f = 0; f < frame_count; ++f, ++frame_number) {
+        if (!shard.Owns(frame_number)) continue;
+        std::vector<OrganizedView> views;
+        for (int k = 0; k < kinects; ++k) {
+          const std::string path = SessionPcdPath(recording_dir, session, k + 1, f);
+          RequireFile(path, kinects);
+          views.push_back(ReadPcdView(path));
+          const Intrinsics& intrinsics = calibration.kinects[k].intrinsics;
+          if (views.back().width != intrinsics.width || views.back().height != intrinsics.height) {
+            throw Error(path + ": cloud is " + std::to_string(views.back().width) + "x" +
+                        std::to_string(views.back().height) + " but " + calibration_name + " says " +
+                        std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height));
+          }
+          for (auto& point : views.back().points_in_camera) {  // same depth range as the ONI path
+            if (!(point.z() >= options.min_depth_m && point.z() <= options.max_depth_m)) {
+              point.setConstant(std::numeric_limits<float>::quiet_NaN());
+            }
+          }
+        }
+        FrameReport report;
+        auto candidates = ReconstructFrame(views, calibration, options, &report);
+        sink.Add(FrameSampleId(session, f), std::move(candidates), report);
+      }
+    }
+  }
+  spdlog::info(
+      "reconstruct: {} frames (shard {}), {} candidate clouds; {} of {} labelled frames with exactly "
+      "one matched candidate; stage totals (ms): back-projection {:.0f}, normals {:.0f}, fusion "
+      "{:.0f}, planes {:.0f}, clusters {:.0f}; {} degenerate normals dropped",
+      sink.frames, shard.ToString(), set.candidates.size(), sink.labelled_frames_with_one_match,
+      sink.labelled_frames, sink.totals.back_projection_ms, sink.totals.normals_ms,
+      sink.totals.fusion_ms, sink.totals.plane_removal_ms, sink.totals.clustering_ms,
+      sink.totals.degenerate_normals);
+  set.attributes["reconstruct_options"] = ReconstructOptionsBinding().Format(options);
+  set.attributes["source_recording"] = recording_dir;
+  set.attributes["calibration_file"] = calibration_name;
+  set.attributes["git_commit"] = GitCommit();
+  set.attributes["shard"] = shard.ToString();
+  return set;
+}
+
+}  // namespace cylhon

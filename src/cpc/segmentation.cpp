@@ -1,0 +1,208 @@
+// Plane removal (RANSAC), Euclidean clustering and the planarity test, with PCL.
+#include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/search/octree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "cpc/reconstruct.h"
+#include "cpc/stages.h"
+
+namespace cylhon {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const std::vector<Eigen::Vector3f>& points, size_t stride) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->reserve(points.size() / stride + 1);
+  for (size_t i = 0; i < points.size(); i += stride) {
+    cloud->push_back(pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z()));
+  }
+  return cloud;
+}
+
+std::vector<int> InliersOf(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector4d& plane,
+                           double distance_m) {
+  const Eigen::Vector3f normal = plane.head<3>().cast<float>();
+  const float offset = static_cast<float>(plane[3]);
+  const float threshold = static_cast<float>(distance_m);
+  std::vector<int> inliers;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (std::abs(normal.dot(points[i]) + offset) <= threshold) inliers.push_back(static_cast<int>(i));
+  }
+  return inliers;
+}
+
+}  // namespace
+
+std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, PlaneFamily family,
+                                 const Eigen::Vector3d& up, double axis_tolerance_deg,
+                                 double distance_m, const ReconstructOptions& options) {
+  if (points.size() < 3) return std::nullopt;
+  const size_t max_samples = static_cast<size_t>(std::max(options.ransac_max_samples, 3));
+  const size_t stride = (points.size() + max_samples - 1) / max_samples;
+  const auto samples = ToPcl(points, std::max<size_t>(stride, 1));
+  if (samples->size() < 3) return std::nullopt;
+  // "RANSAC found no model" is an expected outcome here (no plane left), not worth PCL's stderr line.
+  static const bool kQuiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)kQuiet;
+
+  pcl::SACSegmentation<pcl::PointXYZ> segmentation;  // deterministic: PCL seeds its RNG with a constant
+  segmentation.setOptimizeCoefficients(true);
+  segmentation.setMethodType(pcl::SAC_RANSAC);
+  segmentation.setDistanceThreshold(distance_m);
+  segmentation.setMaxIterations(options.ransac_iterations);
+  if (family == PlaneFamily::kAny) {
+    segmentation.setModelType(pcl::SACMODEL_PLANE);
+  } else {
+    // PERPENDICULAR_PLANE: the plane is perpendicular to the axis (its normal ∥ up, a floor);
+    // PARALLEL_PLANE: the plane contains the axis direction (its normal ⊥ up, a wall).
+    segmentation.setModelType(family == PlaneFamily::kHorizontal ? pcl::SACMODEL_PERPENDICULAR_PLANE
+                                                                 : pcl::SACMODEL_PARALLEL_PLANE);
+    segmentation.setAxis(up.normalized().cast<float>());
+    segmentation.setEpsAngle(axis_tolerance_deg * kPi / 180.0);
+  }
+  segmentation.setInputCloud(samples);
+  pcl::PointIndices sample_inliers;
+  pcl::ModelCoefficients coefficients;
+  segmentation.segment(sample_inliers, coefficients);
+  if (sample_inliers.indices.size() < 3 || coefficients.values.size() != 4) return std::nullopt;
+
+  PlaneFit fit;
+  fit.coefficients = Eigen::Vector4d(coefficients.values[0], coefficients.values[1],
+                                     coefficients.values[2], coefficients.values[3]);
+  const double norm = fit.coefficients.head<3>().norm();
+  if (!(norm > 0)) return std::nullopt;
+  fit.coefficients /= norm;
+  fit.inliers = InliersOf(points, fit.coefficients, distance_m);
+  return fit;
+}
+
+OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions& options,
+                           int* planes_removed) {
+  const Eigen::Vector3d up_in_world = Eigen::Vector3d::UnitZ();
+  OrientedCloud remaining = cloud;
+  int removed = 0;
+  while (removed < options.max_planes && remaining.size() >= 3) {
+    std::optional<PlaneFit> best;
+    const std::vector<PlaneFamily> families =
+        options.plane_model == PlaneModel::kAny
+            ? std::vector<PlaneFamily>{PlaneFamily::kAny}
+            : std::vector<PlaneFamily>{PlaneFamily::kHorizontal, PlaneFamily::kVertical};
+    for (PlaneFamily family : families) {
+      auto fit = FitPlane(remaining.points, family, up_in_world, options.plane_axis_tolerance_deg,
+                          options.plane_distance_m, options);
+      if (fit && (!best || fit->inliers.size() > best->inliers.size())) best = std::move(fit);
+    }
+    if (!best || static_cast<int>(best->inliers.size()) < options.plane_min_points) break;
+    std::vector<char> is_inlier(remaining.size(), 0);
+    for (int index : best->inliers) is_inlier[index] = 1;
+    std::vector<int> keep;
+    keep.reserve(remaining.size() - best->inliers.size());
+    for (size_t i = 0; i < remaining.size(); ++i) {
+      if (!is_inlier[i]) keep.push_back(static_cast<int>(i));
+    }
+    remaining = remaining.Select(keep);
+    ++removed;
+  }
+  if (planes_removed) *planes_removed = removed;
+  return remaining;
+}
+
+std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
+                                                const ReconstructOptions& options) {
+  std::vector<std::vector<int>> clusters;
+  if (points.empty()) return clusters;
+  // Dense surfaces make every radius search return many neighbours: cluster the centroids of voxels
+  // of half the tolerance instead (a point is then within tolerance ± one voxel diagonal of its
+  // neighbours' voxels), and give every point its voxel's cluster.
+  OrientedCloud cloud;
+  cloud.points = points;
+  cloud.normals.assign(points.size(), Eigen::Vector3f::UnitZ());
+  cloud.kinect.assign(points.size(), 0);
+  std::vector<int> voxel_of_point;
+  const OrientedCloud voxels =
+      VoxelDownsample(cloud, options.cluster_tolerance_m / 2, &voxel_of_point);
+  const auto voxel_cloud = ToPcl(voxels.points, 1);
+  // An octree (leaves of the tolerance) rather than FLANN's k-d tree: FLANN enters an OpenMP region
+  // on every radius search, which costs more than the search on these small clouds.
+  pcl::search::Search<pcl::PointXYZ>::Ptr tree(
+      new pcl::search::Octree<pcl::PointXYZ>(options.cluster_tolerance_m));
+  tree->setInputCloud(voxel_cloud);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+  extraction.setClusterTolerance(options.cluster_tolerance_m);
+  extraction.setMinClusterSize(1);
+  extraction.setMaxClusterSize(std::numeric_limits<int>::max());
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(voxel_cloud);
+  std::vector<pcl::PointIndices> found;
+  extraction.extract(found);
+  std::vector<int> cluster_of_voxel(voxels.size(), -1);
+  for (size_t c = 0; c < found.size(); ++c) {
+    for (int voxel : found[c].indices) cluster_of_voxel[voxel] = static_cast<int>(c);
+  }
+  std::vector<std::vector<int>> members(found.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int voxel = voxel_of_point[i];
+    if (voxel >= 0 && cluster_of_voxel[voxel] >= 0) {
+      members[cluster_of_voxel[voxel]].push_back(static_cast<int>(i));
+    }
+  }
+  for (auto& indices : members) {
+    const int size = static_cast<int>(indices.size());
+    if (size >= options.cluster_min_points && size <= options.cluster_max_points) {
+      clusters.push_back(std::move(indices));
+    }
+  }
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+double PlanarRatio(const std::vector<Eigen::Vector3f>& points, const ReconstructOptions& options) {
+  if (points.size() < 3) return 1.0;
+  const auto fit = FitPlane(points, PlaneFamily::kAny, Eigen::Vector3d::UnitZ(), 0.0,
+                            options.cluster_plane_distance_m, options);
+  if (!fit) return 0.0;
+  return static_cast<double>(fit->inliers.size()) / points.size();
+}
+
+Rigid3 EstimateFloorAlignment(const std::vector<Eigen::Vector3f>& points_in_world,
+                              const Eigen::Vector3d& up_guess, const Eigen::Vector3d& viewer_in_world,
+                              const ReconstructOptions& options) {
+  // The floor may hold a small share of the points and a wrong plane misplaces everything: search
+  // it harder than the planes removed later.
+  ReconstructOptions floor_search = options;
+  floor_search.ransac_iterations = 10 * options.ransac_iterations;
+  floor_search.ransac_max_samples = 4 * options.ransac_max_samples;
+  const auto fit = FitPlane(points_in_world, PlaneFamily::kHorizontal, up_guess,
+                            options.floor_max_tilt_deg, options.plane_distance_m, floor_search);
+  if (!fit || fit->inliers.size() < 3) {
+    throw Error("floor estimate: no plane within " + std::to_string(options.floor_max_tilt_deg) +
+                " deg of horizontal (reconstruct.floor_max_tilt_deg)");
+  }
+  Eigen::Vector3d normal = fit->coefficients.head<3>();
+  double offset = fit->coefficients[3];
+  if (normal.dot(viewer_in_world) + offset < 0) {  // z up: the viewer is above the floor
+    normal = -normal;
+    offset = -offset;
+  }
+  // aligned_from_world maps the floor's normal to z and the floor to z = 0:
+  // z' = n·p + d for every point p, so translation = (0, 0, d).
+  const Eigen::Quaterniond rotation = Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ());
+  return Rigid3(rotation, Eigen::Vector3d(0, 0, offset));
+}
+
+}  // namespace cylhon
