@@ -186,6 +186,9 @@ foreach(test_source ${test_sources})
   if(test_name MATCHES "bad_input")
     list(APPEND labels badinput)
   endif()
+  if(test_name MATCHES "slurm")
+    list(APPEND labels slurm)
+  endif()
   string(REPLACE ";" "\\;" labels "${labels}")  # keep every label through gtest_discover_tests
   gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work
                        PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)

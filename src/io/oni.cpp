@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <chrono>
 #include <mutex>
+#include <thread>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -251,6 +253,10 @@ std::vector<OniFrame> ReadOni(const std::string& path, OniStreamInfo* info) {
     ~Closer() {
       depth.stop();
       color.stop();
+      // Debian's libOniFile player thread walks its stream list without a lock (PlayerDevice::
+      // MainLoop); once every stream is stopped it only does so between 10 ms sleeps. Destroying a
+      // stream while it walks the list crashes (seen 1 run in 5), so let it reach its sleep first.
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
       depth.destroy();
       color.destroy();
       device.close();

@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Run(const std::string& arguments, int expected = 0) {
+std::string Cylhon(const std::string& arguments, int expected = 0) {
   std::string output;
   const int status = testing::RunCommand(std::string(CYLHON_BINARY) + " " + arguments, &output);
   EXPECT_EQ(status, expected) << arguments << "\n" << output;
@@ -32,7 +32,7 @@ class Pipeline : public ::testing::Test {
     const bool have_assets = fs::exists(DefaultAssetCache());
     assets_ = std::string(" --set dataset.generated_assets=") + (have_assets ? "false" : "true");
     recording_ = dir_->File("tiny");
-    Run("simulate --quiet --config " + std::string(CYLHON_SOURCE_DIR) + "/configs/datasets/tiny.ini" +
+    Cylhon("simulate --quiet --config " + std::string(CYLHON_SOURCE_DIR) + "/configs/datasets/tiny.ini" +
         assets_ + " --out " + recording_);
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -46,13 +46,13 @@ std::string Pipeline::recording_;
 
 TEST_F(Pipeline, RunsEndToEndAndEveryFrameYieldsItsSubject) {
   ASSERT_TRUE(fs::exists(recording_ + "/recording.ini"));
-  EXPECT_NE(Run("info " + recording_).find("recording, 3 Kinects"), std::string::npos);
+  EXPECT_NE(Cylhon("info " + recording_).find("recording, 3 Kinects"), std::string::npos);
 
-  const std::string report = Run("calibrate --recording " + recording_ + " --out " + recording_ + "/calibration.yml");
+  const std::string report = Cylhon("calibrate --recording " + recording_ + " --out " + recording_ + "/calibration.yml");
   ASSERT_TRUE(fs::exists(recording_ + "/calibration.yml")) << report;
 
   const std::string candidates = dir_->File("candidates.h5");
-  Run("reconstruct --quiet --recording " + recording_ + " --out " + candidates);
+  Cylhon("reconstruct --quiet --recording " + recording_ + " --out " + candidates);
   const CandidateSet set = ReadCandidates(candidates);
   // Issue 4: every labelled frame yields exactly one candidate matched to its subject (>= 98 %).
   const auto labels = ReadLabels(recording_ + "/labels.csv");
@@ -69,29 +69,29 @@ TEST_F(Pipeline, RunsEndToEndAndEveryFrameYieldsItsSubject) {
   EXPECT_GE(exactly_one, static_cast<int>(0.98 * subject_of.size())) << exactly_one << " of " << subject_of.size();
 
   const std::string descriptors = dir_->File("descriptors.h5");
-  Run("describe --quiet --candidates " + candidates + " --out " + descriptors);
+  Cylhon("describe --quiet --candidates " + candidates + " --out " + descriptors);
   const DescriptorSet rows = ReadDescriptors(descriptors);
   EXPECT_EQ(rows.dimension, 2560);
   EXPECT_GT(rows.rows(), 0u);
-  EXPECT_NE(Run("info " + descriptors).find("descriptors store"), std::string::npos);
+  EXPECT_NE(Cylhon("info " + descriptors).find("descriptors store"), std::string::npos);
 
   // Train and evaluate run on the same tiny store here: this checks the plumbing, not accuracy.
   const std::string model = dir_->File("model.svm");
-  Run("train --quiet --descriptors " + descriptors + " --set svm.grid_search=false --out " + model);
+  Cylhon("train --quiet --descriptors " + descriptors + " --set svm.grid_search=false --out " + model);
   ASSERT_TRUE(fs::exists(model));
   const std::string scores = dir_->File("scores.h5");
-  const std::string evaluation = Run("evaluate --quiet --model " + model + " --descriptors " + descriptors + " --out " + scores);
+  const std::string evaluation = Cylhon("evaluate --quiet --model " + model + " --descriptors " + descriptors + " --out " + scores);
   EXPECT_NE(evaluation.find("AUC"), std::string::npos) << evaluation;
   EXPECT_TRUE(fs::exists(scores));
 }
 
 TEST_F(Pipeline, ShardedDescribeMergesToTheSingleRunBytes) {
   const std::string candidates = dir_->File("candidates_for_shards.h5");
-  Run("reconstruct --quiet --recording " + recording_ + " --out " + candidates);
-  Run("describe --quiet --candidates " + candidates + " --out " + dir_->File("whole.h5"));
-  Run("describe --quiet --candidates " + candidates + " --shard 1/2 --out " + dir_->File("part1.h5"));
-  Run("describe --quiet --candidates " + candidates + " --shard 2/2 --out " + dir_->File("part2.h5"));
-  Run("merge --out " + dir_->File("merged.h5") + " " + dir_->File("part1.h5") + " " + dir_->File("part2.h5"));
+  Cylhon("reconstruct --quiet --recording " + recording_ + " --out " + candidates);
+  Cylhon("describe --quiet --candidates " + candidates + " --out " + dir_->File("whole.h5"));
+  Cylhon("describe --quiet --candidates " + candidates + " --shard 1/2 --out " + dir_->File("part1.h5"));
+  Cylhon("describe --quiet --candidates " + candidates + " --shard 2/2 --out " + dir_->File("part2.h5"));
+  Cylhon("merge --out " + dir_->File("merged.h5") + " " + dir_->File("part1.h5") + " " + dir_->File("part2.h5"));
   std::string output;
   EXPECT_EQ(testing::RunCommand("cmp " + dir_->File("whole.h5") + " " + dir_->File("merged.h5"), &output), 0) << output;
 }
