@@ -2,7 +2,9 @@
 # The main job (`make reproduce`): from nothing to results/. Each stage is skipped when its output is
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
 #   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR]
-# JOBS > 1 runs the shards of each batch stage in parallel on this machine.
+# JOBS > 1 runs the shards of each batch stage in parallel on this machine (simulate into one folder;
+# reconstruct into candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`), waiting for every shard
+# and stopping when one failed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=build
@@ -24,12 +26,34 @@ stage_built() {  # a subcommand whose stage is not built exits 2 with "not built
   ! "$CYLHON" "$1" --help 2>&1 | grep -q "not built yet"
 }
 
-# run_sharded OUT_PATTERN CMD...: runs CMD with --shard k/JOBS for k = 1..JOBS in parallel (JOBS > 1).
-run_sharded() {
-  local pids=() k
-  if [[ $JOBS -le 1 ]]; then "$@"; return; fi
-  for ((k = 1; k <= JOBS; k++)); do "$@" --shard "$k/$JOBS" & pids+=($!); done
-  for pid in "${pids[@]}"; do wait "$pid"; done
+# wait_all NAME PID...: waits for every PID (shard k = the k-th); fails naming the shards that failed.
+wait_all() {
+  local name=$1 k=0 failed=()
+  shift
+  for pid in "$@"; do
+    k=$((k + 1))
+    wait "$pid" || failed+=("$k/$#")
+  done
+  if [[ ${#failed[@]} -gt 0 ]]; then log "$name: shard(s) ${failed[*]} failed"; return 1; fi
+}
+
+# simulate_sharded DATASET RECORDING: --shard k/N for k = 1..N into one folder, N = JOBS in parallel
+# (or 2 one after the other when resuming with JOBS = 1). RECORDING.incomplete marks the folder
+# unfinished until every shard succeeded; sessions already written are skipped by simulate itself.
+simulate_sharded() {
+  local dataset=$1 recording=$2 count=$((JOBS > 1 ? JOBS : 2)) pids=() k
+  touch "$recording.incomplete"
+  for ((k = 1; k <= count; k++)); do
+    if [[ $JOBS -gt 1 ]]; then
+      "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording" --shard "$k/$count" &
+      pids+=($!)
+    else
+      "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording" --shard "$k/$count"
+    fi
+  done
+  [[ ${#pids[@]} -eq 0 ]] || wait_all "simulate $dataset" "${pids[@]}"
+  rm -rf "$recording"/sessions/*.tmp.*  # left by a killed earlier run
+  rm -f "$recording.incomplete"
 }
 
 log "cylhon $("$CYLHON" --version)"
@@ -42,7 +66,10 @@ done
 
 for dataset in "${DATASETS[@]}"; do
   recording=$WORK/recordings/$dataset
-  if [[ ! -f $recording/recording.ini ]]; then
+  if [[ -f $recording.incomplete || ( $JOBS -gt 1 && ! -f $recording/recording.ini ) ]]; then
+    log "simulate $dataset ($((JOBS > 1 ? JOBS : 2)) shards)"
+    simulate_sharded "$dataset" "$recording"
+  elif [[ ! -f $recording/recording.ini ]]; then
     log "simulate $dataset"
     "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording"
   fi
@@ -56,13 +83,16 @@ for dataset in "${DATASETS[@]}"; do
     if [[ $JOBS -le 1 ]]; then
       "$CYLHON" reconstruct --recording "$recording" --out "$candidates"
     else
-      shards=()
-      for ((k = 1; k <= JOBS; k++)); do shards+=("$WORK/candidates/$dataset.shard$k.h5"); done
+      # One file per shard (named with N, so shards of a run with another JOBS are never mixed in);
+      # a shard whose file exists is complete (written under a temporary name, then renamed).
+      shards=() pids=()
+      for ((k = 1; k <= JOBS; k++)); do shards+=("$WORK/candidates/$dataset.shard${k}of$JOBS.h5"); done
       for ((k = 1; k <= JOBS; k++)); do
-        [[ -f ${shards[k-1]} ]] || "$CYLHON" reconstruct --recording "$recording" --shard "$k/$JOBS" \
-          --out "${shards[k-1]}" &
+        [[ -f ${shards[k-1]} ]] && continue
+        "$CYLHON" reconstruct --recording "$recording" --shard "$k/$JOBS" --out "${shards[k-1]}" &
+        pids+=($!)
       done
-      wait
+      [[ ${#pids[@]} -eq 0 ]] || wait_all "reconstruct $dataset" "${pids[@]}"
       "$CYLHON" merge --out "$candidates" "${shards[@]}"
     fi
   fi

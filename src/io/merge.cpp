@@ -1,6 +1,7 @@
 #include "io/merge.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <set>
@@ -8,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/run_options.h"
+#include "io/recording.h"
 
 namespace cylhon {
 namespace {
@@ -15,7 +17,9 @@ namespace {
 // Attributes must agree across shards except these.
 bool ShardSpecific(const std::string& key) { return key == "shard"; }
 
-void CheckShards(const std::vector<std::string>& paths, const std::vector<StoreAttributes>& attributes) {
+// Checks the shards are 1/N ... N/N once each of one run; returns each path's shard.
+std::vector<Shard> CheckShards(const std::vector<std::string>& paths, const std::vector<StoreAttributes>& attributes) {
+  std::vector<Shard> shards;
   std::set<int> seen;
   int count = 0;
   for (size_t i = 0; i < paths.size(); ++i) {
@@ -30,6 +34,7 @@ void CheckShards(const std::vector<std::string>& paths, const std::vector<StoreA
     if (i == 0) count = shard.count;
     if (shard.count != count) throw Error(paths[i] + ": shard " + shard.ToString() + " is not one of N = " + std::to_string(count));
     if (!seen.insert(shard.index).second) throw Error(paths[i] + ": shard " + shard.ToString() + " is given twice");
+    shards.push_back(shard);
     for (const auto& [key, value] : attributes[0]) {
       if (ShardSpecific(key)) continue;
       const auto other = attributes[i].find(key);
@@ -43,14 +48,33 @@ void CheckShards(const std::vector<std::string>& paths, const std::vector<StoreA
     }
   }
   if (static_cast<int>(seen.size()) != count) {
-    throw Error("merge: " + std::to_string(seen.size()) + " of " + std::to_string(count) + " shards given");
+    std::string missing;
+    for (int k = 1; k <= count; ++k) {
+      if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(count);
+    }
+    throw Error("merge: " + std::to_string(seen.size()) + " of " + std::to_string(count) +
+                " shards given (missing " + missing + ")");
   }
+  return shards;
 }
 
 std::pair<std::string, long> SessionFrame(const std::string& sample_id) {
   const auto slash = sample_id.rfind('/');
   if (slash == std::string::npos) return {sample_id, -1};
   return {sample_id.substr(0, slash), std::strtol(sample_id.c_str() + slash + 1, nullptr, 10)};
+}
+
+// A single reconstruct run goes through the sessions in recording.ini order: take that order from the
+// source recording when it is readable, else session names sort as written (s0000, s0001, ...).
+std::map<std::string, size_t> SessionOrder(const StoreAttributes& attributes) {
+  std::map<std::string, size_t> order;
+  const auto source = attributes.find("source_recording");
+  if (source == attributes.end() || !std::filesystem::is_regular_file(RecordingIniPath(source->second))) {
+    return order;
+  }
+  const RecordingInfo info = ReadRecordingInfo(source->second);
+  for (size_t i = 0; i < info.sessions.size(); ++i) order.emplace(info.sessions[i], i);
+  return order;
 }
 
 void MergeDescriptors(const std::vector<std::string>& paths, const std::string& out_path) {
@@ -60,12 +84,19 @@ void MergeDescriptors(const std::vector<std::string>& paths, const std::string& 
     shards.push_back(ReadDescriptors(path));
     attributes.push_back(shards.back().attributes);
   }
-  CheckShards(paths, attributes);
+  const std::vector<Shard> shard_of = CheckShards(paths, attributes);
   DescriptorSet all;
   all.dimension = shards[0].dimension;
   std::vector<int> source;
   for (size_t s = 0; s < shards.size(); ++s) {
     if (shards[s].dimension != all.dimension && shards[s].rows() > 0) throw Error(paths[s] + ": descriptor dimension differs");
+    for (size_t row = 0; row < shards[s].rows(); ++row) {  // describe --shard K/N owns candidates i ≡ K-1 (mod N)
+      const int64_t candidate = shards[s].candidate[row];
+      if (candidate < 0 || !shard_of[s].Owns(static_cast<size_t>(candidate))) {
+        throw Error(paths[s] + ": candidate " + std::to_string(candidate) + " does not belong to shard " +
+                    shard_of[s].ToString() + " (file renamed, or written by a different sharding)");
+      }
+    }
     all.Append(shards[s]);
     source.insert(source.end(), shards[s].rows(), static_cast<int>(s));
   }
@@ -106,8 +137,13 @@ void MergeCandidates(const std::vector<std::string>& paths, const std::string& o
     attributes.push_back(shards.back().attributes);
   }
   CheckShards(paths, attributes);
+  const std::map<std::string, size_t> session_order = SessionOrder(attributes[0]);
+  const auto session_rank = [&](const std::string& session) {
+    const auto it = session_order.find(session);
+    return it == session_order.end() ? session_order.size() : it->second;  // unknown ones last, by name
+  };
   struct Item {
-    std::pair<std::string, long> key;
+    std::tuple<size_t, std::string, long> key;
     size_t shard, index;
   };
   std::vector<Item> items;
@@ -117,7 +153,8 @@ void MergeCandidates(const std::vector<std::string>& paths, const std::string& o
       const std::string& sample = shards[s].candidates[k].sample_id;
       const auto [it, inserted] = sample_owner.emplace(sample, s);
       if (!inserted && it->second != s) throw Error(paths[s] + ": frame " + sample + " is also in " + paths[it->second]);
-      items.push_back({SessionFrame(sample), s, k});
+      const auto [session, frame] = SessionFrame(sample);
+      items.push_back({{session_rank(session), session, frame}, s, k});
     }
   }
   std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key < b.key; });

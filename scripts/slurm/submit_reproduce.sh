@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Submits the whole `make reproduce` pipeline to Slurm as job arrays chained with --dependency=afterok:
+#   for each dataset (train test_hard test_easy scenes):
+#     simulate.sbatch    --array=0-(N-1)%K   sessions of configs/datasets/<dataset>.ini -> recordings/<dataset>
+#     calibrate          one job, afterok:simulate       -> recordings/<dataset>/calibration.yml
+#     reconstruct.sbatch --array=0-(N-1)%K, afterok:calibrate -> candidates/<dataset>.shard<k>of<N>.h5
+#     merge.sbatch       one job, afterok:reconstruct    -> candidates/<dataset>.h5
+#   experiment all       one job, afterok:every merge    -> results/ (as scripts/reproduce.sh)
+# Stages whose output is complete are not submitted again (calibration.yml marks a finished recording,
+# candidates/<dataset>.h5 finished candidates), and every task skips shards already written, so after a
+# failure rerun this script: only what is missing runs.
+#   scripts/slurm/submit_reproduce.sh [--shards N] [--max-running K] [--work DIR] [--results DIR]
+#       [--cylhon PATH] [--datasets "train test_hard ..."] [--no-experiment] [--dry-run] [-- SBATCH_OPTIONS...]
+#   --shards N       tasks per array (default 8); --max-running K: at most K of them at once (default N)
+#   --work DIR       shared work folder every node sees (default cache/work, as reproduce.sh)
+#   --cylhon PATH    the cylhon executable, on a shared file system (default build/cylhon)
+#   --no-experiment  stop after the candidate stores (no experiment job)
+#   --dry-run        print the sbatch commands instead of submitting
+#   SBATCH_OPTIONS   passed to every sbatch, e.g. -- --partition=cpu --account=proj --time=04:00:00
+# Logs go to WORK/slurm-logs/. Watch with `squeue -u $USER`; the last job id printed is the experiment.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+SHARDS=8
+MAX_RUNNING=
+WORK=${CYLHON_WORK:-cache/work}
+RESULTS=results
+CYLHON=build/cylhon
+DATASETS="train test_hard test_easy scenes"
+DRY_RUN=0
+EXPERIMENT=1
+SBATCH_OPTIONS=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --shards) SHARDS=$2; shift 2 ;;
+    --max-running) MAX_RUNNING=$2; shift 2 ;;
+    --work) WORK=$2; shift 2 ;;
+    --results) RESULTS=$2; shift 2 ;;
+    --cylhon) CYLHON=$2; shift 2 ;;
+    --datasets) DATASETS=$2; shift 2 ;;
+    --dry-run) DRY_RUN=1; shift ;;
+    --no-experiment) EXPERIMENT=0; shift ;;
+    --) shift; SBATCH_OPTIONS=("$@"); break ;;
+    *) echo "submit_reproduce.sh: unknown argument $1 (see the header of $0)" >&2; exit 2 ;;
+  esac
+done
+[[ $SHARDS =~ ^[1-9][0-9]*$ ]] || { echo "submit_reproduce.sh: --shards must be a positive integer" >&2; exit 2; }
+MAX_RUNNING=${MAX_RUNNING:-$SHARDS}
+mkdir -p "$WORK/recordings" "$WORK/candidates" "$WORK/slurm-logs" "$RESULTS"
+WORK=$(cd "$WORK" && pwd)
+RESULTS=$(cd "$RESULTS" && pwd)
+[[ $DRY_RUN == 1 || -x $CYLHON ]] || { echo "submit_reproduce.sh: $CYLHON is not built (make build)" >&2; exit 2; }
+CYLHON=$(cd "$(dirname "$CYLHON")" && pwd)/$(basename "$CYLHON")
+export CYLHON
+SLURM_DIR=$PWD/scripts/slurm
+LOGS=$WORK/slurm-logs
+ARRAY="0-$((SHARDS - 1))%$MAX_RUNNING"
+JOB_ID=1000  # dry-run ids count up from here
+
+# submit "DEPENDENCY_IDS" SBATCH_ARGS...: submits, sets JOB_ID.
+submit() {
+  local after=$1; shift
+  local dependency=()
+  [[ -n $after ]] && dependency=(--dependency="afterok:${after// /:}")
+  local command=(sbatch --parsable --chdir="$PWD" --export=ALL,CYLHON="$CYLHON",CYLHON_SHARDS="$SHARDS" "${dependency[@]}"
+                 "${SBATCH_OPTIONS[@]}" "$@")
+  if [[ $DRY_RUN == 1 ]]; then
+    echo "${command[*]}" >&2
+    JOB_ID=$((JOB_ID + 1))
+  else
+    JOB_ID=$("${command[@]}" | cut -d';' -f1)
+    [[ -n $JOB_ID ]] || { echo "submit_reproduce.sh: sbatch failed: ${command[*]}" >&2; exit 1; }
+  fi
+}
+log() { echo "[submit_reproduce] $*" >&2; }
+
+# On the login node: the asset cache must be on the shared file system.
+if [[ $DRY_RUN == 1 ]]; then log "(dry run) scripts/fetch_assets.sh"; else scripts/fetch_assets.sh; fi
+merges=()
+for dataset in $DATASETS; do
+  recording=$WORK/recordings/$dataset
+  candidates=$WORK/candidates/$dataset.h5
+  calibrated=""
+  if [[ ! -f $recording/calibration.yml ]]; then
+    submit "" --array="$ARRAY" --job-name="simulate-$dataset" --output="$LOGS/%x-%A_%a.out" \
+      "$SLURM_DIR/simulate.sbatch" "$PWD/configs/datasets/$dataset.ini" "$recording"
+    simulated=$JOB_ID
+    submit "$simulated" --job-name="calibrate-$dataset" --output="$LOGS/%x-%j.out" \
+      --wrap="exec \"$CYLHON\" calibrate --recording \"$recording\" --out \"$recording/calibration.yml\""
+    calibrated=$JOB_ID
+    log "$dataset: simulate array $simulated, calibrate $calibrated"
+  fi
+  if [[ ! -f $candidates ]]; then
+    submit "$calibrated" --array="$ARRAY" --job-name="reconstruct-$dataset" \
+      --output="$LOGS/%x-%A_%a.out" "$SLURM_DIR/reconstruct.sbatch" "$recording" "$candidates"
+    reconstructed=$JOB_ID
+    submit "$reconstructed" --job-name="merge-$dataset" --output="$LOGS/%x-%j.out" \
+      "$SLURM_DIR/merge.sbatch" "$candidates" "$SHARDS"
+    merged=$JOB_ID
+    merges+=("$merged")
+    log "$dataset: reconstruct array $reconstructed, merge $merged"
+  fi
+done
+if [[ $EXPERIMENT == 0 ]]; then
+  log "no experiment job; candidate stores after jobs ${merges[*]:-(none: all complete)}"
+  echo "${merges[*]:-}"
+  exit 0
+fi
+submit "${merges[*]:-}" --job-name=experiment-all --output="$LOGS/%x-%j.out" \
+  --wrap="exec \"$CYLHON\" experiment all --config configs/experiments/all.ini --set experiment.work_dir=\"$WORK\" --out \"$RESULTS\""
+experiment=$JOB_ID
+log "experiment all: job $experiment (after ${merges[*]:-nothing}); logs in $LOGS"
+echo "$experiment"
