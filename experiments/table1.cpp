@@ -20,7 +20,10 @@ double ValidationAuc(const ExperimentSetup& setup, const DescriptorOptions& opti
   const DescriptorSet all = SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
   const DescriptorSet fit = SubjectSplit(all, setup.experiment.validation_fraction, setup.seed, false);
   const DescriptorSet validation = SubjectSplit(all, setup.experiment.validation_fraction, setup.seed, true);
-  const auto scores = TrainAndScore(setup, fit, validation, svm,
+  // Choosing parameters needs a ranking only: no probability model (5x cheaper to train).
+  SvmOptions ranking_svm = svm;
+  ranking_svm.probability = false;
+  const auto scores = TrainAndScore(setup, fit, validation, ranking_svm,
                                     "table1-fit|" + DescriptorOptionsBinding().Format(options));
   MetricsRow row = Summarise(setup, scores, "cylhon", "validation", setting);
   rows->push_back(row);
@@ -77,9 +80,7 @@ void RunTable1(const ExperimentContext& context) {
     const DescriptorSet train = SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
     for (const std::string& split : SplitList(setup.experiment.test_datasets)) {
       const DescriptorSet test = SelectViews(CachedDescriptors(setup, split, options), false);
-      SvmOptions final_svm = svm;
-      final_svm.probability = setup.svm.probability;
-      const auto scores = TrainAndScore(setup, train, test, final_svm, "train|" + binding.Format(options));
+      const auto scores = TrainAndScore(setup, train, test, svm, "train|" + binding.Format(options));
       rows.push_back(Summarise(setup, scores, "cylhon", split, setting));
       const MetricsRow& row = rows.back();
       test_table += "| " + split + " | " + setting + " | 0.97 / 0.97 / 0.97 | " + Fixed3(row.precision) +

@@ -19,6 +19,7 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 CYLHON=$BUILD/cylhon
+NPROC=$(nproc 2>/dev/null || echo 2)
 DATASETS=(train test_hard test_easy scenes)
 log() { echo "[reproduce $(date +%H:%M:%S)] $*"; }
 
@@ -99,6 +100,6 @@ for dataset in "${DATASETS[@]}"; do
 done
 
 log "experiments"
-"$CYLHON" experiment all --config configs/experiments/all.ini --set "experiment.work_dir=$WORK" \
+"$CYLHON" experiment all --threads "$NPROC" --config configs/experiments/all.ini --set "experiment.work_dir=$WORK" \
   --out results
 log "done: results/ (see results/*/table.md)"
