@@ -34,6 +34,7 @@ const std::vector<ExperimentEntry>& Experiments() {
       {"fig9", "ROC per cylinder radius (Fig. 9)", RunFig9},
       {"fig10", "ROC per polyhedron (Fig. 10)", RunFig10},
       {"fig11", "CPC vs Max-SPC vs SPC (Fig. 11, §3.2)", RunFig11},
+      {"table2", "complex scenes: ours vs HOG, PCL people, ESF, VFH (Table 2, §3.3)", RunTable2},
       {"orientation", "frontal direction from 4, 8, 16 hypotheses (§3.4)", RunOrientation},
   };
   return entries;

@@ -57,6 +57,7 @@ void RunTable1(const ExperimentContext& context);
 void RunFig9(const ExperimentContext& context);
 void RunFig10(const ExperimentContext& context);
 void RunFig11(const ExperimentContext& context);
+void RunTable2(const ExperimentContext& context);
 void RunOrientation(const ExperimentContext& context);
 
 }  // namespace cylhon

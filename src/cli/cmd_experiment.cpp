@@ -1,4 +1,5 @@
 // cylhon experiment NAME --out results/NAME: one paper table/figure (experiments/), or all of them.
+#include "baselines/baseline_options.h"
 #include "cli/command.h"
 #include "experiments/experiment.h"
 
@@ -30,7 +31,8 @@ const bool kRegistered =
                            "out", po::value<std::string>(), "output folder (results/NAME; results for all)");
                      },
                      {"name"}, false, RunExperimentCommand}) &&
-    RegisterSection(ExperimentOptionsBinding().spec());
+    RegisterSection(ExperimentOptionsBinding().spec()) &&
+    RegisterSection(BaselineOptionsBinding().spec());
 
 }  // namespace
 }  // namespace cylhon::cli
