@@ -40,6 +40,13 @@ Calibration ReadCalibration(const std::string& path) {
     if (!storage.open(path, cv::FileStorage::READ)) throw Error(path + ": cannot open calibration file");
   } catch (const cv::Exception& error) {
     throw Error(path + ": not a calibration YAML file (" + std::string(error.err) + ")");
+  } catch (const std::exception& error) {  // OpenCV's parser also throws std::length_error etc.
+    throw Error(path + ": not a calibration YAML file (" + std::string(error.what()) + ")");
+  }
+  // storage["kinect1"] on a document whose top level is not a map throws cv::Exception (fuzz
+  // finding).
+  if (!storage.root().isMap()) {
+    throw Error(path + ": not a calibration YAML file (top level is not a map of kinect<i> nodes)");
   }
   Calibration calibration;
   for (int index = 1;; ++index) {
@@ -47,6 +54,10 @@ Calibration ReadCalibration(const std::string& path) {
     const cv::FileNode node = storage[name];
     if (node.empty()) break;
     const std::string where = path + ": " + name;
+    // node["K"] on a non-map throws cv::Exception (fuzz finding).
+    if (!node.isMap()) {
+      throw Error(where + " is not a map (expected K, width, height, world_from_kinect)");
+    }
     KinectCalibration kinect;
     Eigen::Matrix3d K;
     cv::cv2eigen(ReadMatrix(node["K"], where + ".K", 3, 3), K);

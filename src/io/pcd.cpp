@@ -78,10 +78,14 @@ OrganizedCloud ReadOrganizedPcd(const std::string& path, const PcdReadOptions& o
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_index = 0;
-  if (reader.readHeader(path, header_only, origin, orientation, version, data_type, data_index) !=
-      0) {
-    throw Error(path + ": not a PCD file (PCL cannot parse its header)");
+  int header_status = -1;
+  try {  // PCL's header parser throws std::out_of_range etc. on some garbage
+    header_status =
+        reader.readHeader(path, header_only, origin, orientation, version, data_type, data_index);
+  } catch (const std::exception& error) {
+    throw Error(path + ": not a PCD file (PCL: " + std::string(error.what()) + ")");
   }
+  if (header_status != 0) throw Error(path + ": not a PCD file (PCL cannot parse its header)");
   if (header_only.fields.empty()) throw Error(path + ": not a PCD file (no FIELDS in its header)");
   bool has_x = false, has_y = false, has_z = false, has_rgb = false;
   for (const pcl::PCLPointField& field : header_only.fields) {
@@ -101,11 +105,34 @@ OrganizedCloud ReadOrganizedPcd(const std::string& path, const PcdReadOptions& o
   }
 
   pcl::PCLPointCloud2 blob;
-  if (reader.read(path, blob) != 0) throw Error(path + ": corrupt PCD data (PCL cannot read it)");
+  int read_status = -1;
+  try {
+    read_status = reader.read(path, blob);
+  } catch (const std::exception& error) {
+    throw Error(path + ": corrupt PCD data (PCL: " + std::string(error.what()) + ")");
+  }
+  if (read_status != 0) throw Error(path + ": corrupt PCD data (PCL cannot read it)");
   OrganizedCloud cloud;
   cloud.width = int(blob.width);
   cloud.height = int(blob.height);
   if (blob.width == 0 || blob.height == 0) throw Error(path + ": empty cloud (0 points)");
+  // pcl::fromPCLPointCloud2 trusts the header: a malformed one made it read past the data (fuzz
+  // finding). The data must hold height rows of row_step bytes, and x/y/z/rgb must lie in a point.
+  if (blob.point_step == 0 || uint64_t(blob.row_step) < uint64_t(blob.width) * blob.point_step ||
+      uint64_t(blob.data.size()) < uint64_t(blob.row_step) * blob.height) {
+    throw Error(path + ": corrupt PCD data (" + std::to_string(blob.data.size()) + " bytes for " +
+                std::to_string(blob.width) + "x" + std::to_string(blob.height) + " points of " +
+                std::to_string(blob.point_step) + " bytes)");
+  }
+  for (const pcl::PCLPointField& field : blob.fields) {
+    const bool used = field.name == "x" || field.name == "y" || field.name == "z" ||
+                      field.name == "rgb" || field.name == "rgba";
+    if (used && uint64_t(field.offset) + 4 > blob.point_step) {
+      throw Error(path + ": corrupt PCD header (field " + field.name + " at byte " +
+                  std::to_string(field.offset) + " of a " + std::to_string(blob.point_step) +
+                  "-byte point)");
+    }
+  }
   cloud.points_in_camera.resize(cloud.size());
   size_t finite = 0;
   auto store = [&](size_t i, float x, float y, float z) {

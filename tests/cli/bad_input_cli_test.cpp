@@ -1,0 +1,215 @@
+// Bad input through the real CLI (issue 9): `cylhon info` on broken stores and recording folders,
+// `cylhon describe` / `reconstruct` on broken inputs. Each must exit 1 with one line on stderr that
+// names the bad file, and must not create its output file. Inputs are made here: a small simulated
+// recording (generated assets, one frame per capture) and files broken from it.
+#include <hdf5.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "support/temp_dir.h"
+
+namespace cylhon {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Cylhon() { return CYLHON_BINARY; }
+
+/// Runs `arguments`; returns the exit status, `stderr_text` gets stderr only (stdout discarded).
+int RunStderr(const std::string& arguments, std::string* stderr_text) {
+  return testing::RunCommand("{ " + Cylhon() + " " + arguments + " --quiet 2>&1 >/dev/null; }",
+                             stderr_text);
+}
+
+/// Exit 1, exactly one line on stderr, and that line names `file` (its file name at least).
+void ExpectRefused(const std::string& arguments, const fs::path& file) {
+  std::string err;
+  const int status = RunStderr(arguments, &err);
+  EXPECT_EQ(status, 1) << arguments << "\n" << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one line expected:\n" << err;
+  EXPECT_NE(err.find(file.filename().string()), std::string::npos)
+      << "stderr does not name " << file << ":\n" << err;
+}
+
+void Truncate(const fs::path& path, double fraction) {
+  fs::resize_file(path, uintmax_t(double(fs::file_size(path)) * fraction));
+}
+
+class BadInputCli : public ::testing::Test {
+ protected:
+  // One small recording and its candidates for the whole suite (~10 s).
+  static void SetUpTestSuite() {
+    root_ = new testing::TempDir("bad_input_cli");
+    recording_ = root_->path() / "recording";
+    candidates_ = root_->path() / "candidates.h5";
+    std::string output;
+    const std::string simulate =
+        Cylhon() + " simulate --config " + std::string(CYLHON_SOURCE_DIR) +
+        "/configs/datasets/tiny.ini --set dataset.generated_assets=true "
+        "--set dataset.human_captures=1 --set dataset.object_captures=1 "
+        "--set dataset.frames_per_session=1 --set calibration_target.enabled=false --out " +
+        recording_.string() + " --quiet";
+    simulate_status_ = testing::RunCommand(simulate, &output);
+    simulate_output_ = output;
+    if (simulate_status_ == 0) {
+      reconstruct_status_ = testing::RunCommand(Cylhon() + " reconstruct --recording " +
+                                                    recording_.string() + " --out " +
+                                                    candidates_.string() + " --quiet",
+                                                &output);
+      simulate_output_ += output;
+    }
+  }
+  static void TearDownTestSuite() {
+    delete root_;
+    root_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_EQ(simulate_status_, 0) << "simulate failed:\n" << simulate_output_;
+    ASSERT_EQ(reconstruct_status_, 0) << "reconstruct failed:\n" << simulate_output_;
+  }
+  /// A fresh copy of the good recording to break.
+  fs::path CopyRecording(const std::string& name) const {
+    const fs::path copy = root_->path() / name;
+    fs::remove_all(copy);
+    fs::copy(recording_, copy, fs::copy_options::recursive);
+    return copy;
+  }
+  fs::path First(const fs::path& dir, const std::string& suffix) const {
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        found.push_back(entry.path());
+    }
+    std::sort(found.begin(), found.end());
+    return found.empty() ? fs::path() : found.front();
+  }
+  fs::path File(const std::string& name) const { return root_->path() / name; }
+
+  static testing::TempDir* root_;
+  static fs::path recording_, candidates_;
+  static int simulate_status_, reconstruct_status_;
+  static std::string simulate_output_;
+};
+
+testing::TempDir* BadInputCli::root_ = nullptr;
+fs::path BadInputCli::recording_, BadInputCli::candidates_;
+int BadInputCli::simulate_status_ = -1, BadInputCli::reconstruct_status_ = -1;
+std::string BadInputCli::simulate_output_;
+
+TEST_F(BadInputCli, GoodInputsAreAccepted) {
+  // The baseline the other tests break: info accepts the recording and the store.
+  std::string err;
+  EXPECT_EQ(RunStderr("info " + recording_.string(), &err), 0) << err;
+  EXPECT_EQ(RunStderr("info " + candidates_.string(), &err), 0) << err;
+}
+
+TEST_F(BadInputCli, InfoRefusesGarbageH5) {
+  const fs::path garbage = File("garbage.h5");
+  std::ofstream(garbage, std::ios::binary) << std::string(4096, '\x5a') << "not an HDF5 file";
+  ExpectRefused("info " + garbage.string(), garbage);
+  const fs::path empty = File("empty.h5");
+  std::ofstream(empty, std::ios::binary).close();
+  ExpectRefused("info " + empty.string(), empty);
+}
+
+TEST_F(BadInputCli, InfoRefusesTruncatedStore) {
+  for (const double fraction : {0.5, 0.9}) {
+    const fs::path truncated = File("truncated_" + std::to_string(int(fraction * 100)) + ".h5");
+    fs::copy_file(candidates_, truncated, fs::copy_options::overwrite_existing);
+    Truncate(truncated, fraction);
+    ExpectRefused("info " + truncated.string(), truncated);
+  }
+}
+
+TEST_F(BadInputCli, InfoRefusesAnHdf5FileThatIsNotAStore) {
+  const fs::path plain = File("plain.h5");
+  const hid_t file = H5Fcreate(plain.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  H5Fclose(file);
+  ExpectRefused("info " + plain.string(), plain);
+}
+
+TEST_F(BadInputCli, InfoRefusesRecordingWithMissingKinectFile) {
+  const fs::path dir = CopyRecording("missing_kinect");
+  const fs::path oni = First(dir, "kinect2.oni");
+  ASSERT_FALSE(oni.empty());
+  fs::remove(oni);
+  std::string err;
+  EXPECT_EQ(RunStderr("info " + dir.string(), &err), 1) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  // The one stderr line names the folder; the missing file is listed on stdout.
+  EXPECT_NE(err.find(dir.filename().string()), std::string::npos) << err;
+  std::string all;
+  testing::RunCommand(Cylhon() + " info " + dir.string(), &all);
+  EXPECT_NE(all.find(oni.string()), std::string::npos) << all;
+}
+
+TEST_F(BadInputCli, InfoRefusesCalibrationWithTheWrongKinectCount) {
+  const fs::path dir = CopyRecording("wrong_count");
+  const fs::path calibration = dir / "calibration_initial.yml";
+  // Drop node kinect3 (OpenCV YAML: top-level keys at column 0).
+  std::ifstream in(calibration);
+  std::string line, kept;
+  bool skipping = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ') skipping = line.rfind("kinect3", 0) == 0;
+    if (!skipping) kept += line + "\n";
+  }
+  in.close();
+  ASSERT_NE(kept.find("kinect2"), std::string::npos) << kept;
+  std::ofstream(calibration) << kept;
+  ExpectRefused("info " + dir.string(), calibration);
+  // reconstruct with that calibration refuses too, writing nothing.
+  const fs::path out = File("wrong_count_candidates.h5");
+  ExpectRefused("reconstruct --recording " + dir.string() + " --calibration " +
+                    calibration.string() + " --out " + out.string(),
+                calibration);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(BadInputCli, ReconstructRefusesTruncatedOni) {
+  const fs::path dir = CopyRecording("truncated_oni");
+  const fs::path oni = First(dir, "kinect1.oni");
+  ASSERT_FALSE(oni.empty());
+  Truncate(oni, 0.6);
+  const fs::path out = File("truncated_oni_candidates.h5");
+  ExpectRefused("reconstruct --recording " + dir.string() + " --out " + out.string(), oni);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// `cylhon info DIR` parses every ONI and decodes its depth frames, as ReadOni does first.
+TEST_F(BadInputCli, InfoRefusesRecordingWithTruncatedOni) {
+  const fs::path dir = CopyRecording("info_truncated_oni");
+  const fs::path oni = First(dir, "kinect1.oni");
+  ASSERT_FALSE(oni.empty());
+  Truncate(oni, 0.6);
+  ExpectRefused("info " + dir.string(), oni);
+}
+
+TEST_F(BadInputCli, DescribeRefusesBadCandidatesAndWritesNothing) {
+  const fs::path garbage = File("garbage_candidates.h5");
+  std::ofstream(garbage, std::ios::binary) << std::string(2048, '\x01');
+  const fs::path out = File("descriptors_from_garbage.h5");
+  ExpectRefused("describe --candidates " + garbage.string() + " --out " + out.string(), garbage);
+  EXPECT_FALSE(fs::exists(out));
+
+  const fs::path truncated = File("truncated_candidates.h5");
+  fs::copy_file(candidates_, truncated, fs::copy_options::overwrite_existing);
+  Truncate(truncated, 0.5);
+  const fs::path out2 = File("descriptors_from_truncated.h5");
+  ExpectRefused("describe --candidates " + truncated.string() + " --out " + out2.string(), truncated);
+  EXPECT_FALSE(fs::exists(out2));
+
+  const fs::path missing = File("no_such_candidates.h5");
+  ExpectRefused("describe --candidates " + missing.string() + " --out " + out.string(), missing);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace cylhon
