@@ -28,9 +28,12 @@ $(BUILD)/build.ninja:
 build: $(BUILD)/build.ninja
 	ninja -C $(BUILD) -j$(NPROC)
 
+# Under sanitizers, third-party OpenNI leaks and OpenNI 1.5's new/delete mismatches are not ours.
+SANITIZER_ENV := $(if $(SANITIZE),ASAN_OPTIONS=new_delete_type_mismatch=0:alloc_dealloc_mismatch=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp:print_suppressions=0)
+
 test: deps
 	$(MAKE) build
-	cd $(BUILD) && ctest -j$(NPROC) --output-on-failure --timeout 600 $(CTEST_FLAGS)
+	cd $(BUILD) && $(SANITIZER_ENV) ctest -j$(NPROC) --output-on-failure --timeout 900 $(CTEST_FLAGS)
 
 reproduce: deps
 	$(MAKE) build

@@ -16,7 +16,7 @@ void RunOrientation(const ExperimentContext& context) {
       "defaults-fit|" + binding.Format(setup.descriptor));
 
   std::vector<MetricsRow> rows;
-  std::string table_rows;
+  std::string table_rows, verdict;
   for (const std::string& count_text : SplitList(setup.experiment.orientation_hypotheses)) {
     Config one = context.config;
     one.Set("descriptor.hypotheses=" + count_text);
@@ -37,6 +37,10 @@ void RunOrientation(const ExperimentContext& context) {
       rows.push_back(row);
       spdlog::info("orientation {} N={}: right {:.3f} off180 {:.3f} off90 {:.3f}", split, count_text,
                    summary.correct, summary.off180, summary.off90);
+      if (options.hypotheses == 4) {
+        verdict += "- " + split + ", 4 hypotheses: " + Fixed3(summary.correct) + " right" +
+                   (summary.correct >= 0.9 ? " — meets the target (≥ 0.90)\n" : " — MISSES the target (≥ 0.90)\n");
+      }
       table_rows += "| " + split + " | " + count_text + " | " + std::to_string(summary.count) + " | " +
                     Fixed3(summary.correct) + " | " + Fixed3(summary.off180) + " | " + Fixed3(summary.off90) +
                     " | " + Fixed3(summary.mean_abs_err_deg) + " |\n";
@@ -47,7 +51,7 @@ void RunOrientation(const ExperimentContext& context) {
       "Target: ≥ 90 % right with 4 hypotheses.\n\n"
       "| split | hypotheses | humans | right | off 180° | off 90° | mean abs error (deg) |\n"
       "|---|---|---|---|---|---|---|\n" + table_rows +
-      "\n'right' = the estimate is the hypothesis nearest the true front.\n";
+      "\n" + verdict + "\n'right' = the estimate is the hypothesis nearest the true front.\n";
   WriteResults(context, setup, rows, {}, table, "");
 }
 

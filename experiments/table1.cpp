@@ -74,7 +74,7 @@ void RunTable1(const ExperimentContext& context) {
   const DescriptorOptions chosen = binding.Parse(chosen_config);
 
   // Final models on the whole training set; report on every test set.
-  std::string test_table;
+  std::string test_table, verdict;
   for (const auto& [setting, options] :
        std::vector<std::pair<std::string, DescriptorOptions>>{{"chosen", chosen}, {"paper-table1", setup.descriptor}}) {
     const DescriptorSet train = SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
@@ -83,6 +83,10 @@ void RunTable1(const ExperimentContext& context) {
       const auto scores = TrainAndScore(setup, train, test, svm, "train|" + binding.Format(options));
       rows.push_back(Summarise(setup, scores, "cylhon", split, setting));
       const MetricsRow& row = rows.back();
+      if (split == "test_hard") {
+        verdict += "- test_hard, " + setting + ": F = " + Fixed3(row.f1) +
+                   (row.f1 >= 0.97 ? " — meets the target F ≥ 0.97\n" : " — MISSES the target F ≥ 0.97\n");
+      }
       test_table += "| " + split + " | " + setting + " | 0.97 / 0.97 / 0.97 | " + Fixed3(row.precision) +
                     " / " + Fixed3(row.recall) + " / " + Fixed3(row.f1) + " | " + Fixed3(row.auc) + " |\n";
     }
@@ -97,7 +101,8 @@ void RunTable1(const ExperimentContext& context) {
       "| parameter | paper | ours (chosen) | validation AUC |\n|---|---|---|---|\n" + chosen_text +
       "\n## Test sets (§3.1: the paper's hard set gives P 0.97, R 0.97, F 0.97)\n\n"
       "| split | configuration | paper P / R / F | ours P / R / F | ours AUC |\n|---|---|---|---|---|\n" +
-      test_table + "\nTarget: F ≥ 0.97 on test_hard. All rows with 95 % bootstrap intervals are in metrics.csv.\n";
+      test_table + "\nTarget: F ≥ 0.97 on test_hard.\n\n" + verdict +
+      "\nAll rows, with 95 % bootstrap intervals, are in metrics.csv (validation rows: the sweep).\n";
   WriteResults(context, setup, rows, {}, table, "");
 }
 

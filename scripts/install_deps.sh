@@ -16,6 +16,8 @@ PACKAGES=(
   libsvm-tools python3 python3-h5py python3-matplotlib python3-numpy unzip gzip
   # the cluster test (a one-node Slurm on localhost, issue 8)
   slurm-wlm munge
+  # libFuzzer targets (scripts/fuzz.sh, issue 9)
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

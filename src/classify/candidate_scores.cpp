@@ -58,11 +58,17 @@ std::vector<CandidateScore> ScoreCandidates(const DescriptorSet& set,
 
 std::vector<CandidateScore> MaxOverViews(const std::vector<CandidateScore>& scores) {
   std::vector<CandidateScore> best;
-  std::map<std::pair<int64_t, std::string>, size_t> index_of;
+  // Each Kinect's part of a cluster is its own candidate in candidates.h5, so the candidate index
+  // does not join them. Label matching gives a frame's subject to exactly one cluster, so a labelled
+  // cluster's parts share (sample, subject); an unlabelled part (remnant) stays on its own.
+  std::map<std::pair<std::string, std::string>, size_t> index_of;
   for (const CandidateScore& score : scores) {
     if (score.view < 1) continue;
+    const std::string cluster =
+        score.label != -1 && !score.subject.empty() ? "subject:" + score.subject
+                                                     : "candidate:" + std::to_string(score.candidate);
     auto [found, inserted] =
-        index_of.emplace(std::make_pair(score.candidate, score.sample_id), best.size());
+        index_of.emplace(std::make_pair(score.sample_id, cluster), best.size());
     if (inserted) {
       best.push_back(score);
       best.back().view = 0;

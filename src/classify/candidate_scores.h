@@ -35,8 +35,10 @@ std::vector<double> ScoreRows(const SvmModel& model, const DescriptorSet& set, i
 std::vector<CandidateScore> ScoreCandidates(const DescriptorSet& set,
                                             const std::vector<double>& row_scores);
 
-/// \brief Max-SPC (paper §3.2): per (candidate, sample), the best score over single views (view >=
-/// 1), with view set to 0. CPC scores (view -1) are ignored.
+/// \brief Max-SPC (paper §3.2): per cluster, the best score over its single views (view >= 1), with
+/// view set to 0. CPC scores (view -1) are ignored. In candidates.h5 each Kinect's part of a cluster
+/// is a candidate of its own; the parts of a labelled cluster are joined by (sample_id, subject)
+/// (label matching gives a frame's subject to one cluster), an unlabelled part stays alone.
 std::vector<CandidateScore> MaxOverViews(const std::vector<CandidateScore>& scores);
 
 }  // namespace cylhon

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
 #include "cli/command.h"
 #include "core/error.h"
 #include "io/calibration_file.h"
+#include "io/oni_container.h"
 #include "io/recording.h"
 #include "io/stores.h"
 
@@ -72,6 +74,16 @@ void InfoDescriptors(const std::string& path) {
   PrintAttributes(set.attributes);
 }
 
+// Parses the container and decodes every depth frame (what ReadOni checks before OpenNI2 plays it).
+void ValidateOni(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open");
+  const uint64_t size = fs::file_size(path);
+  const oni::Container container = oni::ParseContainer(in, size, path);
+  in.clear();
+  oni::ValidateDepthStream(container, in, path);
+}
+
 void InfoRecording(const std::string& dir) {
   const RecordingInfo info = ReadRecordingInfo(dir);
   std::printf("%s: recording, %d Kinects %dx%d @ %d fps, %zu sessions, ONI %s, PCD %s\n", dir.c_str(),
@@ -88,8 +100,12 @@ void InfoRecording(const std::string& dir) {
   int missing = 0;
   for (const auto& session : info.sessions) {
     for (int kinect = 1; kinect <= info.kinect_count; ++kinect) {
-      if (info.has_oni && !fs::exists(SessionOniPath(dir, session, kinect))) {
-        if (missing++ < 5) std::printf("  missing %s\n", SessionOniPath(dir, session, kinect).c_str());
+      const std::string oni_path = SessionOniPath(dir, session, kinect);
+      if (!info.has_oni) continue;
+      if (!fs::exists(oni_path)) {
+        if (missing++ < 5) std::printf("  missing %s\n", oni_path.c_str());
+      } else {
+        ValidateOni(oni_path);
       }
     }
   }
@@ -97,6 +113,8 @@ void InfoRecording(const std::string& dir) {
     for (int kinect = 1; kinect <= info.kinect_count; ++kinect) {
       if (!fs::exists(CalibrationOniPath(dir, kinect))) {
         if (missing++ < 5) std::printf("  missing %s\n", CalibrationOniPath(dir, kinect).c_str());
+      } else {
+        ValidateOni(CalibrationOniPath(dir, kinect));
       }
     }
   }

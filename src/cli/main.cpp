@@ -108,7 +108,9 @@ int RunCommand(const Command& command, int argc, char** argv) {
   }
   context.schema = &FullSchema();
   context.config.Validate(*context.schema);
-  context.config_text = context.config.ToText();
+  // Provenance: what determines the outputs. [run] threads does not (outputs are the same bytes for
+  // any thread count), so it is left out and a store does not change with --threads.
+  context.config_text = context.config.ToText({{"run", "threads"}});
   context.run = RunOptionsBinding().Parse(context.config);
   if (command.shardable) context.shard = Shard::Parse(context.args["shard"].as<std::string>());
   return command.run(context);

@@ -142,11 +142,17 @@ const ConfigValue* Config::Find(const std::string& section, const std::string& k
   return value == keys->second.end() ? nullptr : &value->second;
 }
 
-std::string Config::ToText() const {
+std::string Config::ToText(const std::vector<std::pair<std::string, std::string>>& omit) const {
   std::string text;
   for (const auto& [section, keys] : sections_) {
-    text += "[" + section + "]\n";
-    for (const auto& [key, value] : keys) text += key + " = " + value.text + "\n";
+    std::string lines;
+    for (const auto& [key, value] : keys) {
+      if (std::find(omit.begin(), omit.end(), std::make_pair(section, key)) != omit.end()) continue;
+      // A value starting with '#' or ';' must not follow white space, or it reads back as a comment.
+      const bool comment_like = !value.text.empty() && (value.text[0] == '#' || value.text[0] == ';');
+      lines += key + (comment_like ? " =" : " = ") + value.text + "\n";
+    }
+    if (!lines.empty() || keys.empty()) text += "[" + section + "]\n" + lines;
   }
   return text;
 }

@@ -47,8 +47,9 @@ class Config {
   }
   /// \brief Where each section header was seen (for "unknown section" errors).
   const std::map<std::string, ConfigValue>& section_sources() const { return section_sources_; }
-  /// \brief The text of every value, "[section]\nkey = value\n" in sorted order (for provenance).
-  std::string ToText() const;
+  /// \brief The text of every value, "[section]\nkey = value\n" in sorted order (for provenance),
+  /// leaving out the (section, key) pairs in `omit`. Parses back to the same values.
+  std::string ToText(const std::vector<std::pair<std::string, std::string>>& omit = {}) const;
   /// \brief Names of the files this config was read from, in order.
   const std::vector<std::string>& files() const { return files_; }
 

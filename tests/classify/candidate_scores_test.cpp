@@ -62,5 +62,31 @@ TEST(ScoreCandidates, BestHypothesisWinsAndTrueFrontRowsAreIgnored) {
   EXPECT_FLOAT_EQ(max_spc[0].best_hypothesis_deg, 0.0f);
 }
 
+// As reconstruct stores them: a cluster's Kinect parts are separate candidates of the same sample and
+// subject; a remnant's part is not joined to anything.
+TEST(CandidateScores, MaxOverViewsJoinsTheKinectPartsOfOneCluster) {
+  std::vector<CandidateScore> scores(5);
+  const int views[] = {1, 2, 3, 1, 2};
+  const int64_t candidates[] = {1, 2, 3, 5, 6};
+  const int labels[] = {1, 1, 1, -1, 1};
+  const char* subjects[] = {"anna", "anna", "anna", "", "bob"};
+  const double values[] = {0.3, 0.9, 0.5, 0.8, 0.4};
+  for (int i = 0; i < 5; ++i) {
+    scores[i].view = views[i];
+    scores[i].candidate = candidates[i];
+    scores[i].label = labels[i];
+    scores[i].subject = subjects[i];
+    scores[i].sample_id = i < 3 ? "s/0" : "s/1";
+    scores[i].score = values[i];
+  }
+  const auto best = MaxOverViews(scores);
+  ASSERT_EQ(best.size(), 3u);
+  EXPECT_EQ(best[0].subject, "anna");
+  EXPECT_DOUBLE_EQ(best[0].score, 0.9);
+  EXPECT_EQ(best[1].label, -1);
+  EXPECT_DOUBLE_EQ(best[1].score, 0.8);
+  EXPECT_EQ(best[2].subject, "bob");
+}
+
 }  // namespace
 }  // namespace cylhon
