@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "io/oni.h"
 #include "io/oni_container.h"
+#include "support/temp_dir.h"
 
 namespace cylhon {
 namespace {
@@ -20,26 +21,9 @@ namespace fs = std::filesystem;
 
 constexpr int kWidth = 32, kHeight = 24;
 
-std::string TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("cylhon_oni_bad_input_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  static const struct Cleanup {  // removed when the test program exits
-    fs::path path;
-    ~Cleanup() {
-      std::error_code ignored;
-      fs::remove_all(path, ignored);
-    }
-  } cleanup{dir};
-  return dir.string();
-}
+std::string TempDir() { return testing::ProgramTempDir("oni_bad_input"); }
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadBytes;
 
 void WriteBytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

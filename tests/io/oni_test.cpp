@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "io/oni_container.h"
+#include "support/temp_dir.h"
 
 namespace cylhon {
 namespace {
@@ -29,26 +30,9 @@ const std::string kOniDir = std::string(CYLHON_SHARED_DIR) + "/data/oni";
 const std::string kReferenceOni = kOniDir + "/openni2_recorder_depth_16zT_5frames.oni";
 const std::string kReferenceRaw = kOniDir + "/depth_frames_640x480x5_uint16le.raw.gz";
 
-std::string TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("cylhon_oni_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  static const struct Cleanup {  // removed when the test program exits
-    fs::path path;
-    ~Cleanup() {
-      std::error_code ignored;
-      fs::remove_all(path, ignored);
-    }
-  } cleanup{dir};
-  return dir.string();
-}
+std::string TempDir() { return testing::ProgramTempDir("oni_test"); }
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadBytes;
 
 /// The reference raw frames (gzip), via gzip -dc.
 std::vector<uint16_t> ReadReferenceRaw() {

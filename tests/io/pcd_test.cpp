@@ -14,32 +14,16 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "support/temp_dir.h"
 
 namespace cylhon {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("cylhon_pcd_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  static const struct Cleanup {  // removed when the test program exits
-    fs::path path;
-    ~Cleanup() {
-      std::error_code ignored;
-      fs::remove_all(path, ignored);
-    }
-  } cleanup{dir};
-  return dir.string();
-}
+std::string TempDir() { return testing::ProgramTempDir("pcd_test"); }
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadBytes;
 
 OrganizedCloud MakeCloud(int width, int height, bool with_rgb, uint64_t seed) {
   Rng rng(SeedFor(seed, "pcd_test"));

@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <string>
 
@@ -25,6 +27,28 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// \brief A folder for the whole test program, "<tmp>/cylhon_<name>_<pid>", removed when it exits.
+inline std::string ProgramTempDir(const std::string& name) {
+  static const struct Cleanup {
+    std::filesystem::path path;
+    ~Cleanup() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } cleanup{std::filesystem::temp_directory_path() /
+            ("cylhon_" + name + "_" + std::to_string(getpid()))};
+  std::filesystem::create_directories(cleanup.path);
+  return cleanup.path.string();
+}
+
+/// \brief The whole content of a file ("" when it cannot be read).
+inline std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
 
 /// \brief Runs a shell command, returns its exit status and fills `output` with stdout+stderr.
 inline int RunCommand(const std::string& command, std::string* output) {
