@@ -9,11 +9,7 @@ namespace cylhon {
 void RunFig11(const ExperimentContext& context) {
   const ExperimentSetup setup = ExperimentSetup::From(context);
   const auto& binding = DescriptorOptionsBinding();
-  const DescriptorSet defaults_train =
-      SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
-  const SvmOptions svm = ChooseHyperParameters(
-      setup, SubjectSplit(defaults_train, setup.experiment.validation_fraction, setup.seed, false),
-      "defaults-fit|" + binding.Format(setup.descriptor));
+  const SvmOptions svm = DefaultHyperParameters(setup);
 
   DescriptorOptions options = setup.descriptor;
   options.views = DescribeViews::kAll;

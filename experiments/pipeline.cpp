@@ -156,6 +156,14 @@ SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorS
   return svm;
 }
 
+SvmOptions DefaultHyperParameters(const ExperimentSetup& setup) {
+  const DescriptorSet train =
+      SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
+  return ChooseHyperParameters(
+      setup, SubjectSplit(train, setup.experiment.validation_fraction, setup.seed, false),
+      "defaults-fit|" + DescriptorOptionsBinding().Format(setup.descriptor));
+}
+
 std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const DescriptorSet& train,
                                           const DescriptorSet& test, SvmOptions svm,
                                           const std::string& cache_key) {

@@ -45,6 +45,10 @@ DescriptorSet SelectViews(const DescriptorSet& set, bool single);
 SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorSet& train,
                                  const std::string& cache_key);
 
+/// \brief C and γ of every experiment: one subject-grouped search on the fit part (validation subjects
+/// held out) of the training set's CPC descriptors at the configured [descriptor] (the paper's), cached.
+SvmOptions DefaultHyperParameters(const ExperimentSetup& setup);
+
 /// \brief Scores of every (candidate, view) of `test` under a model trained on `train` with `svm`
 /// (grid search off: C and γ as given), the model cached by `cache_key`.
 std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const DescriptorSet& train,

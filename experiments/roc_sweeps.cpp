@@ -10,12 +10,7 @@ void RunRocSweep(const ExperimentContext& context, const std::string& key, const
                  const std::string& title, const std::string& paper_note) {
   const ExperimentSetup setup = ExperimentSetup::From(context);
   const auto& binding = DescriptorOptionsBinding();
-  const DescriptorSet defaults_train =
-      SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
-  const DescriptorSet defaults_fit =
-      SubjectSplit(defaults_train, setup.experiment.validation_fraction, setup.seed, false);
-  const SvmOptions svm =
-      ChooseHyperParameters(setup, defaults_fit, "defaults-fit|" + binding.Format(setup.descriptor));
+  const SvmOptions svm = DefaultHyperParameters(setup);
 
   std::vector<MetricsRow> rows;
   std::vector<LabelledRoc> curves;

@@ -46,11 +46,7 @@ void RunTable1(const ExperimentContext& context) {
   };
 
   // C and γ: one subject-grouped search on the fit part at the paper's configuration, reused.
-  const DescriptorSet defaults_train =
-      SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
-  const DescriptorSet defaults_fit =
-      SubjectSplit(defaults_train, setup.experiment.validation_fraction, setup.seed, false);
-  const SvmOptions svm = ChooseHyperParameters(setup, defaults_fit, "defaults-fit|" + binding.Format(setup.descriptor));
+  const SvmOptions svm = DefaultHyperParameters(setup);
 
   std::vector<MetricsRow> rows;
   Config chosen_config = context.config;  // the paper's values, replaced axis by axis by the best ones

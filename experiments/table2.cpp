@@ -192,9 +192,7 @@ void RunTable2(const ExperimentContext& context) {
   // Ours: the paper's configuration, trained on the whole training set as in table1.
   const DescriptorSet train = SelectViews(
       CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
-  const SvmOptions svm = ChooseHyperParameters(
-      setup, SubjectSplit(train, setup.experiment.validation_fraction, setup.seed, false),
-      "defaults-fit|" + binding.Format(setup.descriptor));
+  const SvmOptions svm = DefaultHyperParameters(setup);
   SvmOptions final_svm = svm;
   final_svm.probability = setup.svm.probability;
   const auto ours = TrainAndScore(
