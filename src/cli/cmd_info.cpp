@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "io/calibration_file.h"
 #include "io/oni_container.h"
+#include "io/preview.h"
 #include "io/recording.h"
 #include "io/stores.h"
 
@@ -139,6 +140,11 @@ int RunInfo(const CommandContext& context) {
   if (!fs::exists(path)) throw Error(path + ": no such file or folder");
   if (fs::is_directory(path)) {
     InfoRecording(path);
+    if (context.args.count("preview")) {
+      const std::string png = context.args["preview"].as<std::string>();
+      WriteRecordingPreview(path, context.args["session"].as<std::string>(), context.args["frame"].as<int>(), png);
+      std::printf("  preview: %s\n", png.c_str());
+    }
     return 0;
   }
   const std::string kind = StoreKind(path);
@@ -157,9 +163,13 @@ int RunInfo(const CommandContext& context) {
 
 const bool kRegistered = RegisterCommand(
     {"info", "what a recording folder or a cylhon .h5 store holds (refuses bad files)",
-     "cylhon info FILE_OR_DIR",
+     "cylhon info FILE_OR_DIR [--preview sheet.png [--session S] [--frame F]]",
      [](po::options_description& options) {
-       options.add_options()("path", po::value<std::string>(), "a recording folder or a .h5 store");
+       options.add_options()("path", po::value<std::string>(), "a recording folder or a .h5 store")(
+           "preview", po::value<std::string>(),
+           "recording: write a PNG contact sheet (depth + RGB per Kinect, top view of the fused cloud)")(
+           "session", po::value<std::string>()->default_value(""), "preview: session (default: the first)")(
+           "frame", po::value<int>()->default_value(0), "preview: frame index within the session");
      },
      {"path"}, false, RunInfo});
 
