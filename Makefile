@@ -32,6 +32,7 @@ build: $(BUILD)/build.ninja
 SANITIZER_ENV := $(if $(SANITIZE),ASAN_OPTIONS=new_delete_type_mismatch=0:alloc_dealloc_mismatch=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp:print_suppressions=0)
 
 test: deps
+	scripts/fetch_assets.sh || echo "warning: asset fetch failed; the real-mesh tests will skip"
 	$(MAKE) build
 	cd $(BUILD) && $(SANITIZER_ENV) ctest -j$(NPROC) --output-on-failure --timeout 900 $(CTEST_FLAGS)
 
