@@ -17,6 +17,8 @@ int RunDescribe(const CommandContext& context) {
   const std::string candidates_path = RequiredArg(context, "candidates");
   const std::string out_path = RequiredArg(context, "out");
   const DescriptorOptions options = DescriptorOptionsBinding().Parse(context.config);
+  const std::string inputs_hash = InputsHash(context, {candidates_path});
+  if (OutputUpToDate(context, out_path, inputs_hash)) return 0;
   const CandidateSet candidates = ReadCandidates(candidates_path);
   spdlog::info("describe: {} candidates from {} (shard {}), D = {}", candidates.candidates.size(),
                candidates_path, context.shard.ToString(), options.dimension());
@@ -33,6 +35,7 @@ int RunDescribe(const CommandContext& context) {
   set.attributes["config"] = context.config_text;
   set.attributes["source_candidates"] = candidates_path;
   set.attributes["shard"] = context.shard.ToString();
+  set.attributes["inputs_hash"] = inputs_hash;
   for (const auto& [key, value] : candidates.attributes) {
     if (key != "cylhon_store") set.attributes["candidates." + key] = value;
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cli/command.h"
+#include "io/recording.h"
 #include "core/log.h"
 #include "cpc/reconstruct.h"
 #include "io/calibration_file.h"
@@ -27,11 +28,17 @@ int RunReconstruct(const CommandContext& context) {
     calibration_path = recording + "/calibration_initial.yml";
   }
   spdlog::info("reconstruct: {} with calibration {}", recording, calibration_path);
+  // The recording is identified by its index files (a re-simulation rewrites labels.csv), not by
+  // hashing gigabytes of ONI.
+  const std::string inputs_hash = InputsHash(
+      context, {calibration_path, RecordingIniPath(recording), recording + "/labels.csv"});
+  if (OutputUpToDate(context, out_path, inputs_hash)) return 0;
   const Calibration calibration = ReadCalibration(calibration_path);
 
   // Everything is computed before anything is written: an error leaves no output behind.
   CandidateSet set = Reconstruct(recording, calibration, options, context.shard, calibration_path);
   set.attributes["config"] = context.config_text;
+  set.attributes["inputs_hash"] = inputs_hash;
   WriteCandidates(out_path, set);
 
   int cpc = 0, humans = 0, objects = 0, remnants = 0;

@@ -1,7 +1,14 @@
 #include "cli/command.h"
 
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
+
+#include "core/log.h"
+#include "core/rng.h"
+#include "io/stores.h"
 
 namespace cylhon::cli {
 namespace {
@@ -42,6 +49,36 @@ const Schema& FullSchema() {
     return built;
   }();
   return *schema;
+}
+
+std::string InputsHash(const CommandContext& context, const std::vector<std::string>& input_files) {
+  uint64_t hash = StableHash(context.config_text);
+  for (const auto& path : input_files) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw Error(path + ": cannot open");
+    std::vector<char> buffer(1 << 20);
+    while (file.read(buffer.data(), buffer.size()) || file.gcount() > 0) {
+      hash = StableHash(std::string_view(buffer.data(), static_cast<size_t>(file.gcount())), hash);
+    }
+  }
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+bool OutputUpToDate(const CommandContext& context, const std::string& out_path, const std::string& hash) {
+  if (!std::filesystem::exists(out_path)) return false;
+  try {
+    const StoreAttributes attributes = ReadStoreAttributes(out_path);
+    const auto stored = attributes.find("inputs_hash");
+    const auto shard = attributes.find("shard");
+    if (stored == attributes.end() || stored->second != hash) return false;
+    if (shard != attributes.end() && shard->second != context.shard.ToString()) return false;
+  } catch (const Error&) {
+    return false;  // not a complete store: it is rewritten
+  }
+  spdlog::info("{}: up to date (same inputs and options), skipped", out_path);
+  return true;
 }
 
 std::string RequiredArg(const CommandContext& context, const std::string& name) {

@@ -44,6 +44,13 @@ bool RegisterSection(const SectionSpec& section);
 /// \brief Every registered section, [run] first.
 const Schema& FullSchema();
 
+/// \brief What determines a batch stage's output: the bytes of its input files and the validated config
+/// text (the shard is the output's own "shard" attribute). Stored as the "inputs_hash" attribute.
+std::string InputsHash(const CommandContext& context, const std::vector<std::string>& input_files);
+/// \brief True when `out_path` is a complete cylhon store of this shard whose "inputs_hash" is `hash`:
+/// rerunning the stage would write the same bytes, so it is skipped (logged).
+bool OutputUpToDate(const CommandContext& context, const std::string& out_path, const std::string& hash);
+
 /// \brief The required string argument `name`; throws UsageError naming it when absent.
 std::string RequiredArg(const CommandContext& context, const std::string& name);
 

@@ -96,5 +96,21 @@ TEST_F(Pipeline, ShardedDescribeMergesToTheSingleRunBytes) {
   EXPECT_EQ(testing::RunCommand("cmp " + dir_->File("whole.h5") + " " + dir_->File("merged.h5"), &output), 0) << output;
 }
 
+TEST_F(Pipeline, StagesSkipOutputsWhoseInputsAndOptionsAreUnchanged) {
+  const std::string candidates = dir_->File("candidates_resume.h5");
+  const std::string descriptors = dir_->File("descriptors_resume.h5");
+  Cylhon("reconstruct --quiet --recording " + recording_ + " --out " + candidates);
+  Cylhon("describe --candidates " + candidates + " --out " + descriptors);
+  const auto written = fs::last_write_time(descriptors);
+  EXPECT_NE(Cylhon("describe --candidates " + candidates + " --out " + descriptors).find("up to date"), std::string::npos);
+  EXPECT_EQ(fs::last_write_time(descriptors), written);
+  EXPECT_NE(Cylhon("reconstruct --recording " + recording_ + " --out " + candidates).find("up to date"), std::string::npos);
+  // A changed option is not up to date: the store is rewritten with the new option.
+  EXPECT_EQ(Cylhon("describe --candidates " + candidates + " --set descriptor.hypotheses=8 --out " + descriptors)
+                .find("up to date"),
+            std::string::npos);
+  EXPECT_NE(ReadDescriptors(descriptors).attributes.at("descriptor.hypotheses"), "4");
+}
+
 }  // namespace
 }  // namespace cylhon
