@@ -13,7 +13,9 @@ void RunOrientation(const ExperimentContext& context) {
 
   std::vector<MetricsRow> rows;
   std::string table_rows, verdict;
+  SweepShard sweep(context);
   for (const std::string& count_text : SplitList(setup.experiment.orientation_hypotheses)) {
+    if (!sweep.Owns()) continue;
     Config one = context.config;
     one.Set("descriptor.hypotheses=" + count_text);
     const DescriptorOptions options = binding.Parse(one);

@@ -241,6 +241,11 @@ std::string MetricsMarkdown(const std::vector<MetricsRow>& rows) {
 void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
                   const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
                   const std::string& table_markdown, const std::string& roc_title) {
+  if (!context.shard.IsWhole()) {
+    spdlog::info("{} shard {}: its sweep points are in the caches; run without --shard to write {}",
+                 context.name, context.shard.ToString(), context.out_dir);
+    return;
+  }
   const std::string dir = context.out_dir;
   WriteMetricsCsv(dir + "/metrics.csv", rows);
   std::string run_ini = "# what produced these results: cylhon experiment " + context.name + "\n" +

@@ -61,8 +61,22 @@ MetricsRow Summarise(const ExperimentSetup& setup, const std::vector<CandidateSc
 LabelledRoc Roc(const std::vector<CandidateScore>& scores, const std::string& method,
                 const std::string& split, const std::string& setting);
 
+/// \brief `--shard K/N` on an experiment splits its sweep points: each point is computed (descriptors
+/// and models into the caches) by one shard, and a final run without --shard reads them back and writes
+/// the results. Owns() says whether this process computes the next point, in sweep order.
+class SweepShard {
+ public:
+  explicit SweepShard(const ExperimentContext& context) : shard_(context.shard) {}
+  bool Owns() { return shard_.Owns(next_++); }
+
+ private:
+  Shard shard_;
+  size_t next_ = 0;
+};
+
 /// \brief Writes metrics.csv, roc.csv (when curves are given), table.md, run.ini, commit.txt and,
-/// when plotting is on and curves exist, roc.png (scripts/plot_roc.py) into context.out_dir.
+/// when plotting is on and curves exist, roc.png (scripts/plot_roc.py) into context.out_dir. A shard
+/// run (--shard K/N with N > 1) writes nothing: it has filled the caches for its sweep points.
 void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
                   const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
                   const std::string& table_markdown, const std::string& roc_title);

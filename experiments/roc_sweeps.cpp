@@ -14,7 +14,9 @@ void RunRocSweep(const ExperimentContext& context, const std::string& key, const
 
   std::vector<MetricsRow> rows;
   std::vector<LabelledRoc> curves;
+  SweepShard sweep(context);
   for (const std::string& value : SplitList(values_text)) {
+    if (!sweep.Owns()) continue;
     Config one = context.config;
     one.Set("descriptor." + key + "=" + value);
     const DescriptorOptions options = binding.Parse(one);

@@ -51,10 +51,12 @@ void RunTable1(const ExperimentContext& context) {
   std::vector<MetricsRow> rows;
   Config chosen_config = context.config;  // the paper's values, replaced axis by axis by the best ones
   std::string chosen_text;
+  SweepShard sweep(context);
   for (const Axis& axis : axes) {
     double best_auc = -1;
     std::string best_value = binding.FormatKey(setup.descriptor, axis.key);
     for (const std::string& value : axis.values) {
+      if (!sweep.Owns()) continue;
       Config one = context.config;
       one.Set("descriptor." + axis.key + "=" + value);
       const double auc = ValidationAuc(setup, binding.Parse(one), svm, &rows, axis.key + "=" + value);
@@ -66,6 +68,10 @@ void RunTable1(const ExperimentContext& context) {
     chosen_config.Set("descriptor." + axis.key + "=" + best_value);
     chosen_text += "| " + axis.key + " | " + binding.FormatKey(setup.descriptor, axis.key) + " | " +
                    best_value + " | " + Fixed3(best_auc) + " |\n";
+  }
+  if (!context.shard.IsWhole()) {  // the choice needs every point: the final run without --shard makes it
+    WriteResults(context, setup, rows, {}, "", "");
+    return;
   }
   const DescriptorOptions chosen = binding.Parse(chosen_config);
 

@@ -21,7 +21,8 @@ int RunExperimentCommand(const CommandContext& context) {
 std::string Usage() {
   std::string usage = "cylhon experiment NAME --out results/NAME [--config configs/experiments/NAME.ini]\n  NAME:";
   for (const auto& entry : Experiments()) usage += "\n    " + entry.name + "  " + entry.summary;
-  return usage + "\n    all  every experiment, into <out>/<name>";
+  return usage + "\n    all  every experiment, into <out>/<name>\n  --shard K/N computes every Nth sweep point into the caches"
+                 " and writes nothing;\n  a run without --shard then writes the results from the caches.";
 }
 
 const bool kRegistered =
@@ -30,7 +31,7 @@ const bool kRegistered =
                        options.add_options()("name", po::value<std::string>(), "experiment name (or all)")(
                            "out", po::value<std::string>(), "output folder (results/NAME; results for all)");
                      },
-                     {"name"}, false, RunExperimentCommand}) &&
+                     {"name"}, true, RunExperimentCommand}) &&
     RegisterSection(ExperimentOptionsBinding().spec()) &&
     RegisterSection(BaselineOptionsBinding().spec());
 

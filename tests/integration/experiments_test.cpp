@@ -140,6 +140,33 @@ TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
   EXPECT_EQ(first.str(), second.str());
 }
 
+// --shard K/N splits the sweep points; the shards write nothing and the final run finds every point in
+// the caches and writes exactly what a single run writes.
+TEST(Experiments, ShardedSweepFillsTheCachesForTheFinalRun) {
+  testing::TempDir dir("experiments_shards");
+  const std::string work = dir.File("work");
+  WriteCandidates(work + "/candidates/train.h5", MakeSet(21, 6, 4, "train_"));
+  WriteCandidates(work + "/candidates/test_hard.h5", MakeSet(22, 3, 4, "test_"));
+  const std::string options = " --quiet --set experiment.work_dir=" + work +
+                              " --set experiment.test_datasets=test_hard --set eval.bootstrap_replicates=20"
+                              " --set svm.c_grid=4 --set svm.gamma_grid=log2:-7:-7:1 --set svm.folds=2"
+                              " --set experiment.radius_values=0.4,0.5,0.6 --set experiment.plot=false";
+  std::string output;
+  for (const char* shard : {"1/2", "2/2"}) {
+    ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + options + " --shard " + shard + " --out " + dir.File("sharded"), &output), 0) << output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.File("sharded/metrics.csv")));
+  const auto models = [&] {
+    int count = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(work + "/models")) count += entry.path().extension() == ".svm";
+    return count;
+  };
+  EXPECT_EQ(models(), 3);  // one model per radius, computed by the two shards
+  ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + options + " --out " + dir.File("final"), &output), 0) << output;
+  EXPECT_EQ(models(), 3);  // the final run trained nothing new
+  EXPECT_TRUE(std::filesystem::exists(dir.File("final/metrics.csv")));
+}
+
 TEST(Experiments, MissingCandidatesNameTheFile) {
   testing::TempDir dir("experiments_missing");
   std::string output;
