@@ -140,8 +140,8 @@ TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
   EXPECT_EQ(first.str(), second.str());
 }
 
-// --shard K/N splits the sweep points; the shards write nothing and the final run finds every point in
-// the caches and writes exactly what a single run writes.
+// --shard K/N splits the sweep points; the shards write no results, and the final run finds every
+// point's model in the caches (it trains nothing new) and writes the results.
 TEST(Experiments, ShardedSweepFillsTheCachesForTheFinalRun) {
   testing::TempDir dir("experiments_shards");
   const std::string work = dir.File("work");
