@@ -8,6 +8,7 @@
 
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/version.h"
 #include "io/stores.h"
 
 namespace cylhon::cli {
@@ -53,6 +54,7 @@ const Schema& FullSchema() {
 
 std::string InputsHash(const CommandContext& context, const std::vector<std::string>& input_files) {
   uint64_t hash = StableHash(context.config_text);
+  hash = StableHash(std::string(Version()) + " " + GitCommit(), hash);
   for (const auto& path : input_files) {
     std::ifstream file(path, std::ios::binary);
     if (!file) throw Error(path + ": cannot open");

@@ -44,8 +44,10 @@ bool RegisterSection(const SectionSpec& section);
 /// \brief Every registered section, [run] first.
 const Schema& FullSchema();
 
-/// \brief What determines a batch stage's output: the bytes of its input files and the validated config
-/// text (the shard is the output's own "shard" attribute). Stored as the "inputs_hash" attribute.
+/// \brief What determines a batch stage's output: the bytes of its input files, the validated config
+/// text and the code (version + git commit: the defaults of unset keys and the algorithms live there,
+/// so a rebuilt cylhon recomputes rather than trusting an output of other code; the shard is the
+/// output's own "shard" attribute). Stored as the "inputs_hash" attribute.
 std::string InputsHash(const CommandContext& context, const std::vector<std::string>& input_files);
 /// \brief True when `out_path` is a complete cylhon store of this shard whose "inputs_hash" is `hash`:
 /// rerunning the stage would write the same bytes, so it is skipped (logged).

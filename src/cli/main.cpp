@@ -40,7 +40,8 @@ po::options_description CommonOptions() {
       "override one key: --set section.key=value (repeatable; wins over files)")(
       "seed", po::value<int>(), "shorthand for --set run.seed=N")(
       "threads", po::value<int>(), "shorthand for --set run.threads=N")(
-      "quiet,q", "warnings and errors only");
+      "quiet,q", "warnings and errors only")(
+      "verbose,v", "also debug lines: why each frame, cluster or sample was kept or dropped");
   return common;
 }
 
@@ -58,6 +59,7 @@ void PrintToolHelp() {
   }
   std::printf(
       "\ncommon options: --config FILE, --set section.key=value, --seed N, --threads N, --quiet,\n"
+      "--verbose, "
       "--shard K/N (batch stages). Exit status: 0 success, 1 user error (bad file, key or value), 2 bad\n"
       "usage or a stage not built yet. `cylhon --print-default-config` prints every config key.\n");
 }
@@ -89,7 +91,7 @@ int RunCommand(const Command& command, int argc, char** argv) {
     std::cout << "usage: " << command.usage << "\n\n" << command.summary << "\n\n" << all << "\n";
     return 0;
   }
-  InitLogging(context.args.count("quiet") > 0);
+  InitLogging(context.args.count("quiet") > 0, context.args.count("verbose") > 0);
 
   // The whole config is validated before any work starts (every section, not only this stage's).
   if (context.args.count("config")) {

@@ -10,11 +10,13 @@ namespace {
 bool g_quiet = false;
 }
 
-void InitLogging(bool quiet) {
+void InitLogging(bool quiet, bool verbose) {
   g_quiet = quiet;
   auto logger = spdlog::stderr_color_st("cylhon");
   logger->set_pattern("[%H:%M:%S] %^%l%$ %v");
-  logger->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
+  logger->set_level(quiet     ? spdlog::level::warn
+                    : verbose ? spdlog::level::debug
+                              : spdlog::level::info);
   spdlog::set_default_logger(logger);
 }
 

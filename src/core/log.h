@@ -9,8 +9,9 @@
 
 namespace cylhon {
 
-/// \brief Sets up the stderr logger; quiet shows warnings and errors only.
-void InitLogging(bool quiet);
+/// \brief Sets up the stderr logger; quiet shows warnings and errors only, verbose adds debug lines
+/// (per-frame and per-cluster decisions). quiet wins over verbose.
+void InitLogging(bool quiet, bool verbose = false);
 bool LoggingIsQuiet();
 
 /// \brief Count, rate and ETA of a long loop on stderr: a live line on a terminal, a plain line every

@@ -6,6 +6,9 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 
 #include "cpc/stages.h"
@@ -31,10 +34,57 @@ void Keep(const Eigen::Vector3f& point, const pcl::Normal& pcl_normal, int kinec
   out->kinect.push_back(static_cast<int8_t>(kinect));
 }
 
+// The fallback for a pixel whose integral-image normal is undefined (its window crosses a depth edge,
+// or the part is only a few pixels wide): the least-squares plane of its organized neighbours within
+// `radius_px` on the same surface (depth within max_depth_change · z, PCL's edge rule). Neighbours
+// on a line (a pole, a leg, a broom stick one pixel wide) fix no plane; there the normal is the
+// direction to the sensor made perpendicular to the line — the normal of a thin cylinder's visible
+// middle. False (dropped) with fewer than three neighbours or when they coincide.
+bool EdgeNormal(const OrganizedView& view, int u, int v, int radius_px, double max_depth_change,
+                Eigen::Vector3f* normal) {
+  const Eigen::Vector3f& centre = view.points_in_camera[static_cast<size_t>(v) * view.width + u];
+  const float tolerance_m = static_cast<float>(max_depth_change) * centre.z();
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  Eigen::Matrix3f sum_outer = Eigen::Matrix3f::Zero();
+  int count = 0;
+  for (int dv = -radius_px; dv <= radius_px; ++dv) {
+    const int row = v + dv;
+    if (row < 0 || row >= view.height) continue;
+    for (int du = -radius_px; du <= radius_px; ++du) {
+      const int column = u + du;
+      if (column < 0 || column >= view.width) continue;
+      const Eigen::Vector3f& point = view.points_in_camera[static_cast<size_t>(row) * view.width + column];
+      if (!IsFinite(point) || std::abs(point.z() - centre.z()) > tolerance_m) continue;
+      const Eigen::Vector3f local = point - centre;  // centred on the pixel: no cancellation
+      sum += local;
+      sum_outer += local * local.transpose();
+      ++count;
+    }
+  }
+  if (count < 3) return false;
+  const Eigen::Vector3f mean = sum / static_cast<float>(count);
+  const Eigen::Matrix3f covariance = sum_outer / static_cast<float>(count) - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver(covariance);
+  const Eigen::Vector3f eigenvalues = solver.eigenvalues();  // ascending
+  if (!(eigenvalues[2] > 1e-12f)) return false;                // the neighbours coincide
+  constexpr float kLineRatio = 0.05f;  // a spread below 5 % of the length across it: a line
+  if (eigenvalues[1] > kLineRatio * eigenvalues[2]) {
+    *normal = solver.eigenvectors().col(0);
+  } else {
+    const Eigen::Vector3f along = solver.eigenvectors().col(2);
+    const Eigen::Vector3f to_sensor = -centre;
+    *normal = to_sensor - to_sensor.dot(along) * along;
+    if (!(normal->norm() > 1e-6f)) return false;  // the line points at the sensor
+  }
+  normal->normalize();
+  return IsFinite(*normal);
+}
+
 }  // namespace
 
 OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
-                                  const ReconstructOptions& options, size_t* degenerate) {
+                                  const ReconstructOptions& options, size_t* degenerate,
+                                  size_t* edge_fallbacks) {
   size_t local_degenerate = 0;
   size_t* dropped = degenerate ? degenerate : &local_degenerate;
   OrientedCloud out;
@@ -94,9 +144,21 @@ OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
   pcl::PointCloud<pcl::Normal> normals;
   estimation.compute(normals);
   out.points.reserve(valid);
+  const int radius_px = std::max(1, static_cast<int>(std::lround(options.normal_smoothing_px / 3)));
   for (size_t i = 0; i < cloud->size(); ++i) {
     const Eigen::Vector3f& point = view.points_in_camera[i];
-    if (IsFinite(point)) Keep(point, normals[i], kinect, &out, dropped);
+    if (!IsFinite(point)) continue;
+    pcl::Normal& normal = normals[i];
+    Eigen::Vector3f fallback;
+    if (options.edge_normals && !Eigen::Vector3f(normal.normal_x, normal.normal_y, normal.normal_z).allFinite() &&
+        EdgeNormal(view, static_cast<int>(i % view.width), static_cast<int>(i / view.width), radius_px,
+                   options.max_depth_change, &fallback)) {
+      normal.normal_x = fallback.x();
+      normal.normal_y = fallback.y();
+      normal.normal_z = fallback.z();
+      if (edge_fallbacks) ++*edge_fallbacks;
+    }
+    Keep(point, normal, kinect, &out, dropped);
   }
   return out;
 }

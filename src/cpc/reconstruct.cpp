@@ -79,6 +79,9 @@ const OptionsBinding<ReconstructOptions>& ReconstructOptionsBinding() {
         .Real("max_depth_change", &O::max_depth_change, 0.001, 1.0,
               "integral images: depth-change factor marking an edge")
         .Int("normal_k", &O::normal_k, 3, 200, "knn: neighbours per point")
+        .Flag("edge_normals", &O::edge_normals,
+              "integral images: where the normal is undefined (depth edges, parts a few pixels wide), "
+              "fit a plane on the organized neighbours instead of dropping the point")
         .Real("voxel_size_m", &O::voxel_size_m, 0.0, 1.0,
               "per-view voxel downsampling in the world (m, 0 = none)")
         .Flag("estimate_floor", &O::estimate_floor,
@@ -94,6 +97,12 @@ const OptionsBinding<ReconstructOptions>& ReconstructOptionsBinding() {
         .Int("max_planes", &O::max_planes, 0, 100, "at most this many planes removed per frame")
         .Real("plane_axis_tolerance_deg", &O::plane_axis_tolerance_deg, 0.0, 90.0,
               "floor_and_walls: allowed tilt from horizontal/vertical (deg)")
+        .Real("floor_max_height_m", &O::floor_max_height_m, 0.0, 10.0,
+              "floor_and_walls: a horizontal plane farther from z = 0 is not the floor and stays "
+              "(a table top, a seat) (m)")
+        .Real("wall_min_width_m", &O::wall_min_width_m, 0.0, 100.0,
+              "floor_and_walls: a vertical plane whose inliers span less is not a wall and stays "
+              "(a fridge's or wardrobe's front) (m)")
         .Int("ransac_iterations", &O::ransac_iterations, 1, 100000, "RANSAC iterations per search")
         .Int("ransac_max_samples", &O::ransac_max_samples, 100, 100000000,
              "a plane is searched on at most this many spread points")
@@ -103,10 +112,20 @@ const OptionsBinding<ReconstructOptions>& ReconstructOptionsBinding() {
              "clusters with fewer points are dropped")
         .Int("cluster_max_points", &O::cluster_max_points, 1, 2000000000,
              "clusters with more points are dropped")
+        .Flag("merge_stacked_clusters", &O::merge_stacked_clusters,
+              "merge clusters that sit above one another (a table's legs and top, a lamp's pole and "
+              "shade) before the size bounds")
+        .Real("merge_margin_m", &O::merge_margin_m, 0.0, 2.0,
+              "stacked: one footprint circle inside the other's, up to this margin (m)")
+        .Real("merge_max_z_overlap", &O::merge_max_z_overlap, 0.0, 1.0,
+              "stacked: z ranges overlap by at most this fraction of the smaller height")
         .Real("cluster_plane_distance_m", &O::cluster_plane_distance_m, 0.001, 1.0,
               "planarity test: inlier distance (m)")
         .Real("max_planar_ratio", &O::max_planar_ratio, 0.0, 1.0,
-              "clusters with a larger fraction of plane inliers are dropped")
+              "clusters with a larger fraction of plane inliers, when thin (next key), are dropped")
+        .Real("planar_max_thickness_m", &O::planar_max_thickness_m, 0.0, 10.0,
+              "thin: the points span at most this along that plane's normal (m; a thick cluster "
+              "with one dominant plane, a stool or a table, stays)")
         .Real("min_height_m", &O::min_height_m, 0.0, 10.0,
               "clusters whose top is lower above the floor are dropped (m)")
         .Real("max_height_m", &O::max_height_m, 0.0, 10.0, "clusters taller (z extent) are dropped (m)")
@@ -157,7 +176,8 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
     size_t valid = 0;
     for (const auto& point : strided.points_in_camera) valid += std::isfinite(point.z()) ? 1 : 0;
     stats.valid_points += valid;
-    oriented[k] = EstimateViewNormals(strided, static_cast<int>(k), options, &stats.degenerate_normals);
+    oriented[k] = EstimateViewNormals(strided, static_cast<int>(k), options, &stats.degenerate_normals,
+                                      &stats.edge_normals);
   }
   stats.normals_ms += MsSince(start);
 
@@ -193,11 +213,11 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
     const bool size_ok = shape.top_m >= options.min_height_m && shape.height_m <= options.max_height_m &&
                          shape.footprint_m >= options.min_footprint_m &&
                          shape.footprint_m <= options.max_footprint_m;
-    const double planar_ratio = size_ok ? PlanarRatio(cluster.points, options) : 0.0;
-    if (!size_ok || planar_ratio > options.max_planar_ratio) {
+    const Planarity planarity = size_ok ? PlanarityOf(cluster.points, options) : Planarity();
+    if (!size_ok || planarity.IsPlanar(options)) {
       spdlog::debug("cluster of {} points rejected: top {:.2f} m, height {:.2f} m, footprint {:.2f} m, "
-                    "planar ratio {:.2f}", cluster.size(), shape.top_m, shape.height_m,
-                    shape.footprint_m, planar_ratio);
+                    "planar ratio {:.2f}, thickness {:.2f} m", cluster.size(), shape.top_m,
+                    shape.height_m, shape.footprint_m, planarity.ratio, planarity.thickness_m);
       ++stats.clusters_rejected;
       continue;
     }

@@ -38,6 +38,7 @@ struct ReconstructOptions {
   double normal_smoothing_px = 6.0;    // integral images: window size (px of the strided image)
   double max_depth_change = 0.02;      // integral images: depth-change factor marking an edge
   int normal_k = 16;                   // kNN plane fit: neighbours per point
+  bool edge_normals = true;            // integral images: fit the undefined ones on organized neighbours
   double voxel_size_m = 0.02;          // per-view voxel downsampling in the world (0 = none)
   bool estimate_floor = false;         // find the floor (largest near-horizontal plane), set z = 0 there
   double floor_max_tilt_deg = 30.0;    // floor estimate: normal within this angle of the up guess
@@ -46,17 +47,24 @@ struct ReconstructOptions {
   int plane_min_points = 3000;         // remove planes while one holds at least this many points
   int max_planes = 8;                  // at most this many planes removed per frame
   double plane_axis_tolerance_deg = 10.0;  // floor/walls: allowed tilt from horizontal/vertical
+  double floor_max_height_m = 0.15;    // floor/walls: a horizontal plane higher is kept (a table top)
+  double wall_min_width_m = 1.5;       // floor/walls: a narrower vertical plane is kept (a fridge door)
   int ransac_iterations = 200;         // RANSAC iterations per plane search
   int ransac_max_samples = 5000;       // a plane is searched on at most this many (spread) points
   double cluster_tolerance_m = 0.05;   // Euclidean clustering: neighbour distance
   int cluster_min_points = 150;        // clusters with fewer points are dropped
   int cluster_max_points = 1000000;    // clusters with more points are dropped
+  bool merge_stacked_clusters = true;  // merge fragments that sit above one another (stages.h)
+  double merge_margin_m = 0.05;        // stacked: one footprint circle inside the other's + this
+  double merge_max_z_overlap = 0.2;    // stacked: z ranges overlap by at most this × the lower height
   double cluster_plane_distance_m = 0.02;  // planarity test: inlier distance
-  double max_planar_ratio = 0.8;       // clusters with more plane inliers than this ratio are dropped
+  double max_planar_ratio = 0.8;       // clusters with more plane inliers than this ratio ...
+  double planar_max_thickness_m = 0.15;  // ... and at most this thick along its normal are dropped
   double min_height_m = 0.3;           // clusters lower (top above the floor) are dropped
   double max_height_m = 2.5;           // clusters taller (z extent) are dropped
   double min_footprint_m = 0.1;        // clusters with a smaller horizontal diameter are dropped
-  double max_footprint_m = 2.0;        // clusters with a larger horizontal diameter are dropped
+  double max_footprint_m = 3.5;        // clusters with a larger horizontal diameter are dropped (a bed
+                                       // or a sofa measures 2.5-3.3 m corner to corner)
   int min_view_points = 30;            // a Kinect's part of a candidate is stored when this large
   double label_margin_m = 0.15;        // label matching: centroid within radius_m + margin
 };
@@ -70,6 +78,7 @@ struct FrameReport {
   double plane_removal_ms = 0;
   double clustering_ms = 0;
   size_t valid_points = 0;        // back-projected points used (after the pixel stride)
+  size_t edge_normals = 0;        // integral-image normals undefined, fitted on organized neighbours
   size_t degenerate_normals = 0;  // points dropped because their normal was NaN / degenerate
   size_t fused_points = 0;        // CPC points after voxel downsampling
   int planes_removed = 0;

@@ -61,6 +61,8 @@ struct FrameSink {
     totals.plane_removal_ms += report.plane_removal_ms;
     totals.clustering_ms += report.clustering_ms;
     totals.degenerate_normals += report.degenerate_normals;
+    totals.edge_normals += report.edge_normals;
+    totals.valid_points += report.valid_points;
     for (auto& candidate : candidates) {
       set->candidates.push_back(std::move(candidate.cpc));
       for (auto& view : candidate.views) set->candidates.push_back(std::move(view));
@@ -163,11 +165,12 @@ CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& ca
   spdlog::info(
       "reconstruct: {} frames (shard {}), {} candidate clouds; {} of {} labelled frames with exactly "
       "one matched candidate; stage totals (ms): back-projection {:.0f}, normals {:.0f}, fusion "
-      "{:.0f}, planes {:.0f}, clusters {:.0f}; {} degenerate normals dropped",
+      "{:.0f}, planes {:.0f}, clusters {:.0f}; of {} points read, {} got an edge normal, {} were "
+      "dropped (no normal)",
       sink.frames, shard.ToString(), set.candidates.size(), sink.labelled_frames_with_one_match,
       sink.labelled_frames, sink.totals.back_projection_ms, sink.totals.normals_ms,
       sink.totals.fusion_ms, sink.totals.plane_removal_ms, sink.totals.clustering_ms,
-      sink.totals.degenerate_normals);
+      sink.totals.valid_points, sink.totals.edge_normals, sink.totals.degenerate_normals);
   set.attributes["reconstruct_options"] = ReconstructOptionsBinding().Format(options);
   set.attributes["source_recording"] = recording_dir;
   set.attributes["calibration_file"] = calibration_name;

@@ -11,8 +11,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <string>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "cpc/reconstruct.h"
 #include "cpc/stages.h"
 
@@ -90,35 +93,92 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
   return fit;
 }
 
+namespace {
+
+// Percentile `q` (0..1) of `values` (reordered).
+double Percentile(std::vector<double>* values, double q) {
+  if (values->empty()) return 0;
+  const size_t k = static_cast<size_t>(q * static_cast<double>(values->size() - 1) + 0.5);
+  std::nth_element(values->begin(), values->begin() + static_cast<std::ptrdiff_t>(k), values->end());
+  return (*values)[k];
+}
+
+// Whether a plane found by the RANSAC loop is the room's structure (removed) or part of an object
+// (kept): with floor_and_walls, a horizontal plane is the floor only at floor height (a table top or
+// a seat is not), and a vertical plane is a wall only when its inliers span wall_min_width_m along
+// it (a fridge's or a wardrobe's front does not). `any` removes every plane (no structure test).
+bool IsStructure(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& pool,
+                 const PlaneFit& fit, const ReconstructOptions& options, std::string* why) {
+  if (options.plane_model == PlaneModel::kAny) return true;
+  const Eigen::Vector3d normal = fit.coefficients.head<3>();
+  char text[160];
+  if (std::abs(normal.z()) > 0.5) {  // horizontal: n·x + d = 0 at height z = -d / n_z
+    const double height_m = -fit.coefficients[3] / normal.z();
+    std::snprintf(text, sizeof(text), "horizontal plane at %.2f m", height_m);
+    *why = text;
+    return std::abs(height_m) <= options.floor_max_height_m;
+  }
+  const Eigen::Vector3d along = Eigen::Vector3d::UnitZ().cross(normal).normalized();
+  std::vector<double> positions;
+  positions.reserve(fit.inliers.size());
+  for (int inlier : fit.inliers) positions.push_back(along.dot(points[pool[inlier]].cast<double>()));
+  const double width_m = Percentile(&positions, 0.98) - Percentile(&positions, 0.02);
+  std::snprintf(text, sizeof(text), "vertical plane %.2f m wide", width_m);
+  *why = text;
+  return width_m >= options.wall_min_width_m;
+}
+
+}  // namespace
+
 OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions& options,
                            int* planes_removed) {
   const Eigen::Vector3d up_in_world = Eigen::Vector3d::UnitZ();
-  OrientedCloud remaining = cloud;
-  int removed = 0;
-  while (removed < options.max_planes && remaining.size() >= 3) {
+  // `pool` holds the points still searched; a plane that is not structure leaves the pool (so the
+  // next search finds another plane) but its points stay in the cloud.
+  std::vector<int> pool(cloud.size());
+  std::iota(pool.begin(), pool.end(), 0);
+  std::vector<char> removed_point(cloud.size(), 0);
+  int removed = 0, kept = 0;
+  while (removed < options.max_planes && kept < options.max_planes && pool.size() >= 3) {
+    std::vector<Eigen::Vector3f> pool_points;
+    pool_points.reserve(pool.size());
+    for (int index : pool) pool_points.push_back(cloud.points[index]);
     std::optional<PlaneFit> best;
     const std::vector<PlaneFamily> families =
         options.plane_model == PlaneModel::kAny
             ? std::vector<PlaneFamily>{PlaneFamily::kAny}
             : std::vector<PlaneFamily>{PlaneFamily::kHorizontal, PlaneFamily::kVertical};
     for (PlaneFamily family : families) {
-      auto fit = FitPlane(remaining.points, family, up_in_world, options.plane_axis_tolerance_deg,
+      auto fit = FitPlane(pool_points, family, up_in_world, options.plane_axis_tolerance_deg,
                           options.plane_distance_m, options);
       if (fit && (!best || fit->inliers.size() > best->inliers.size())) best = std::move(fit);
     }
     if (!best || static_cast<int>(best->inliers.size()) < options.plane_min_points) break;
-    std::vector<char> is_inlier(remaining.size(), 0);
-    for (int index : best->inliers) is_inlier[index] = 1;
-    std::vector<int> keep;
-    keep.reserve(remaining.size() - best->inliers.size());
-    for (size_t i = 0; i < remaining.size(); ++i) {
-      if (!is_inlier[i]) keep.push_back(static_cast<int>(i));
+    std::string why;
+    const bool structure = IsStructure(cloud.points, pool, *best, options, &why);
+    spdlog::debug("{} with {} points: {}", why, best->inliers.size(),
+                  structure ? "removed" : "kept (not floor or wall)");
+    std::vector<char> is_inlier(pool.size(), 0);
+    for (int inlier : best->inliers) is_inlier[inlier] = 1;
+    std::vector<int> rest;
+    rest.reserve(pool.size() - best->inliers.size());
+    for (size_t i = 0; i < pool.size(); ++i) {
+      if (!is_inlier[i]) {
+        rest.push_back(pool[i]);
+      } else if (structure) {
+        removed_point[pool[i]] = 1;
+      }
     }
-    remaining = remaining.Select(keep);
-    ++removed;
+    pool = std::move(rest);
+    ++(structure ? removed : kept);
+  }
+  std::vector<int> keep;
+  keep.reserve(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!removed_point[i]) keep.push_back(static_cast<int>(i));
   }
   if (planes_removed) *planes_removed = removed;
-  return remaining;
+  return cloud.Select(keep);
 }
 
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
@@ -160,6 +220,7 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
       members[cluster_of_voxel[voxel]].push_back(static_cast<int>(i));
     }
   }
+  if (options.merge_stacked_clusters) members = MergeStackedClusters(points, std::move(members), options);
   for (auto& indices : members) {
     const int size = static_cast<int>(indices.size());
     if (size >= options.cluster_min_points && size <= options.cluster_max_points) {
@@ -171,12 +232,24 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   return clusters;
 }
 
-double PlanarRatio(const std::vector<Eigen::Vector3f>& points, const ReconstructOptions& options) {
-  if (points.size() < 3) return 1.0;
+Planarity PlanarityOf(const std::vector<Eigen::Vector3f>& points, const ReconstructOptions& options) {
+  Planarity planarity;
+  if (points.size() < 3) return planarity;
   const auto fit = FitPlane(points, PlaneFamily::kAny, Eigen::Vector3d::UnitZ(), 0.0,
                             options.cluster_plane_distance_m, options);
-  if (!fit) return 0.0;
-  return static_cast<double>(fit->inliers.size()) / points.size();
+  if (!fit) return planarity;
+  planarity.ratio = static_cast<double>(fit->inliers.size()) / points.size();
+  const Eigen::Vector3f normal = fit->coefficients.head<3>().cast<float>();
+  const float offset = static_cast<float>(fit->coefficients[3]);
+  std::vector<double> distances;
+  distances.reserve(points.size());
+  for (const auto& point : points) distances.push_back(normal.dot(point) + offset);
+  planarity.thickness_m = Percentile(&distances, 0.995) - Percentile(&distances, 0.005);
+  return planarity;
+}
+
+bool Planarity::IsPlanar(const ReconstructOptions& options) const {
+  return ratio > options.max_planar_ratio && thickness_m <= options.planar_max_thickness_m;
 }
 
 Rigid3 EstimateFloorAlignment(const std::vector<Eigen::Vector3f>& points_in_world,

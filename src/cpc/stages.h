@@ -14,10 +14,13 @@
 namespace cylhon {
 
 /// \brief Per-view normals (NormalMethod) on an organized view in its camera frame, oriented towards
-/// the sensor at the origin (n · (0 − p) > 0). Points without a reading are skipped; points whose
-/// normal is NaN or degenerate are dropped and counted in `degenerate` (when given).
+/// the sensor at the origin (n · (0 − p) > 0). Points without a reading are skipped. With
+/// edge_normals, a point whose integral-image normal is undefined (depth edges, parts a few pixels
+/// wide) gets a plane fit on its organized neighbours instead (counted in `edge_fallbacks`); points
+/// whose normal is still NaN or degenerate are dropped and counted in `degenerate` (when given).
 OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
-                                  const ReconstructOptions& options, size_t* degenerate = nullptr);
+                                  const ReconstructOptions& options, size_t* degenerate = nullptr,
+                                  size_t* edge_fallbacks = nullptr);
 
 /// \brief eq. 4: x_in_world = world_from_kinect * x_in_kinect (normals rotated only).
 void TransformCloud(const Rigid3& b_from_a, OrientedCloud* cloud);
@@ -46,15 +49,41 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
                                  double distance_m, const ReconstructOptions& options);
 
 /// \brief Removes planes (floor, walls) while the best one holds at least plane_min_points points.
+/// With floor_and_walls only structure goes: a horizontal plane within floor_max_height_m of z = 0,
+/// a vertical one spanning wall_min_width_m; other planes (furniture) stay and are searched past.
+/// At most max_planes planes are removed and max_planes kept.
 OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions& options,
                            int* planes_removed = nullptr);
 
-/// \brief Euclidean clusters (pcl::EuclideanClusterExtraction) of `points`, as index lists.
+/// \brief Euclidean clusters (pcl::EuclideanClusterExtraction) of `points`, as index lists, largest
+/// first; with merge_stacked_clusters the stacked fragments are merged (MergeStackedClusters) before
+/// the cluster_min_points / cluster_max_points bounds apply.
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
                                                 const ReconstructOptions& options);
 
-/// \brief The fraction of `points` within cluster_plane_distance_m of their best RANSAC plane.
-double PlanarRatio(const std::vector<Eigen::Vector3f>& points, const ReconstructOptions& options);
+/// \brief Merges clusters that sit one above the other: a fragment whose ground-plane footprint
+/// circle lies inside another cluster's (+ merge_margin_m) and whose z range overlaps it by at most
+/// merge_max_z_overlap of the lower height joins it. Thin or occluded parts come apart in
+/// Euclidean clustering — a table's legs under its top, a lamp's shade above its pole, a fridge's
+/// doors — and each piece alone is too small or too planar to pass the filters; people beside one
+/// another or beside furniture overlap in height and stay apart. (Munaro et al. 2012, the Table 2
+/// baseline, merges clusters close in floor coordinates for the same reason.) Largest first.
+std::vector<std::vector<int>> MergeStackedClusters(const std::vector<Eigen::Vector3f>& points,
+                                                   std::vector<std::vector<int>> clusters,
+                                                   const ReconstructOptions& options);
+
+/// \brief How much a cluster is one plane (paper §2.1: "if the sub-cloud is composed mainly of planar
+/// surfaces then it is removed" — the remnants of floor and walls).
+struct Planarity {
+  double ratio = 0;        // fraction of the points within cluster_plane_distance_m of the best plane
+  double thickness_m = 0;  // extent of the points along that plane's normal (0.5 %..99.5 %)
+  /// \brief A remnant: ratio above max_planar_ratio and thin (thickness at most
+  /// planar_max_thickness_m). A seat on legs, a table top over its pedestal or a box showing a side
+  /// hold one dominant plane too but are thick, and stay candidates.
+  bool IsPlanar(const ReconstructOptions& options) const;
+};
+/// \brief The best RANSAC plane of `points` and how much of the cluster it explains.
+Planarity PlanarityOf(const std::vector<Eigen::Vector3f>& points, const ReconstructOptions& options);
 
 }  // namespace cylhon
 

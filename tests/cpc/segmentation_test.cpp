@@ -1,0 +1,216 @@
+// The candidate-extraction rules between the CPC and the candidates (issue 4): which RANSAC planes are
+// the room's structure, which clusters are one object in pieces (stacked fragments), which are planar
+// remnants, and the normals of points the integral images leave undefined (depth edges, thin parts).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "cpc/stages.h"
+
+namespace cylhon {
+namespace {
+
+using Points = std::vector<Eigen::Vector3f>;
+
+// Points spread uniformly (seeded) in an axis-aligned box.
+void AddBox(Points* points, const Eigen::Vector3f& min_corner, const Eigen::Vector3f& max_corner,
+            int count, std::mt19937* rng) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3f t(unit(*rng), unit(*rng), unit(*rng));
+    points->push_back(min_corner + t.cwiseProduct(max_corner - min_corner));
+  }
+}
+
+// A vertical column of points (a person-like or leg-like part) of radius_m around (x, y).
+void AddColumn(Points* points, float x, float y, float radius_m, float z_min, float z_max, int count,
+               std::mt19937* rng) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < count; ++i) {
+    const float angle = 6.2831853f * unit(*rng), r = radius_m * std::sqrt(unit(*rng));
+    points->emplace_back(x + r * std::cos(angle), y + r * std::sin(angle),
+                         z_min + (z_max - z_min) * unit(*rng));
+  }
+}
+
+std::vector<int> Range(int begin, int end) {
+  std::vector<int> indices;
+  for (int i = begin; i < end; ++i) indices.push_back(i);
+  return indices;
+}
+
+TEST(MergeStackedClusters, ATableTopAndItsLegsBecomeOneCluster) {
+  std::mt19937 rng(1);
+  Points points;
+  std::vector<std::vector<int>> clusters;
+  AddBox(&points, {-0.4f, -0.3f, 0.72f}, {0.4f, 0.3f, 0.75f}, 400, &rng);  // the top
+  clusters.push_back(Range(0, 400));
+  for (const auto& [x, y] : {std::pair{-0.35f, -0.25f}, {0.35f, -0.25f}, {-0.35f, 0.25f}, {0.35f, 0.25f}}) {
+    const int begin = static_cast<int>(points.size());
+    AddColumn(&points, x, y, 0.02f, 0.0f, 0.68f, 30, &rng);  // a leg, apart from the top
+    clusters.push_back(Range(begin, static_cast<int>(points.size())));
+  }
+  const auto merged = MergeStackedClusters(points, clusters, ReconstructOptions());
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_EQ(merged[0].size(), points.size());
+}
+
+TEST(MergeStackedClusters, PeopleSideBySideStayApartAndAHeadJoinsItsBody) {
+  std::mt19937 rng(2);
+  Points points;
+  std::vector<std::vector<int>> clusters;
+  AddColumn(&points, 0.0f, 0.0f, 0.22f, 0.0f, 1.5f, 800, &rng);  // body 1
+  clusters.push_back(Range(0, 800));
+  AddColumn(&points, 0.5f, 0.0f, 0.22f, 0.0f, 1.6f, 800, &rng);  // body 2, 0.5 m away
+  clusters.push_back(Range(800, 1600));
+  AddColumn(&points, 0.02f, 0.0f, 0.09f, 1.55f, 1.75f, 60, &rng);  // body 1's head, cut off
+  clusters.push_back(Range(1600, 1660));
+  const auto merged = MergeStackedClusters(points, clusters, ReconstructOptions());
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_EQ(merged[0].size(), 860u);  // body 1 + head, largest first
+  EXPECT_EQ(merged[1].size(), 800u);
+  EXPECT_EQ(merged[1].front(), 800);  // body 2 untouched
+}
+
+TEST(MergeStackedClusters, JoinsNestAndDoNotCreepOutwards) {
+  // Each fragment lies inside the previous one's footprint circle only when that circle has grown:
+  // against the clusters as found, none of the outer ones is inside the body's.
+  std::mt19937 rng(3);
+  Points points;
+  std::vector<std::vector<int>> clusters;
+  AddColumn(&points, 0.0f, 0.0f, 0.25f, 0.0f, 1.0f, 500, &rng);
+  clusters.push_back(Range(0, 500));
+  for (int step = 1; step <= 4; ++step) {
+    const int begin = static_cast<int>(points.size());
+    AddColumn(&points, 0.2f * step, 0.0f, 0.08f, 1.0f + 0.1f * step, 1.05f + 0.1f * step, 40 - step, &rng);
+    clusters.push_back(Range(begin, static_cast<int>(points.size())));
+  }
+  const auto merged = MergeStackedClusters(points, clusters, ReconstructOptions());
+  // Only the first fragment (centre 0.2 m + radius 0.08 m < 0.25 m + margin) joins the body.
+  ASSERT_EQ(merged.size(), 4u);
+  EXPECT_EQ(merged[0].size(), 539u);
+}
+
+TEST(RemovePlanes, FloorAndWallsGoFurnitureStays) {
+  std::mt19937 rng(4);
+  OrientedCloud cloud;
+  AddBox(&cloud.points, {-2.0f, -2.0f, -0.005f}, {2.0f, 2.0f, 0.005f}, 6000, &rng);   // floor
+  AddBox(&cloud.points, {-2.0f, 1.995f, 0.05f}, {2.0f, 2.005f, 2.5f}, 5000, &rng);    // a wall, 4 m
+  AddBox(&cloud.points, {-0.6f, -0.4f, 0.745f}, {0.6f, 0.4f, 0.755f}, 3000, &rng);    // table top
+  AddBox(&cloud.points, {0.995f, -0.3f, 0.05f}, {1.005f, 0.3f, 1.8f}, 2500, &rng);    // a fridge door
+  cloud.normals.assign(cloud.points.size(), Eigen::Vector3f::UnitZ());
+  cloud.kinect.assign(cloud.points.size(), 0);
+  ReconstructOptions options;
+  options.plane_min_points = 2000;
+  options.plane_distance_m = 0.02;
+  options.ransac_iterations = 500;
+  int removed = 0;
+  const OrientedCloud remaining = RemovePlanes(cloud, options, &removed);
+  EXPECT_EQ(removed, 2);
+  int table = 0, door = 0, structure = 0;
+  for (const auto& point : remaining.points) {
+    if (point.z() > 0.7f && point.z() < 0.8f && std::abs(point.y()) < 0.41f && std::abs(point.x()) < 0.61f) {
+      ++table;
+    } else if (std::abs(point.x() - 1.0f) < 0.01f && std::abs(point.y()) <= 0.3f) {
+      ++door;
+    } else {
+      ++structure;
+    }
+  }
+  EXPECT_EQ(table, 3000);
+  EXPECT_EQ(door, 2500);
+  // Floor and wall points near the kept furniture may be counted there; almost none are left.
+  EXPECT_LT(structure, 50);
+
+  options.plane_model = PlaneModel::kAny;  // every plane is removed, furniture too
+  EXPECT_LT(RemovePlanes(cloud, options, &removed).size(), 200u);
+  EXPECT_EQ(removed, 4);
+}
+
+TEST(Planarity, AThinBoardIsPlanarASeatOnLegsIsNot) {
+  std::mt19937 rng(5);
+  ReconstructOptions options;
+  Points board;
+  AddBox(&board, {-0.3f, 0.0f, 0.2f}, {0.3f, 0.01f, 1.2f}, 500, &rng);
+  const Planarity flat = PlanarityOf(board, options);
+  EXPECT_GT(flat.ratio, 0.95);
+  EXPECT_LT(flat.thickness_m, 0.03);
+  EXPECT_TRUE(flat.IsPlanar(options));
+
+  Points stool;
+  AddBox(&stool, {-0.2f, -0.2f, 0.74f}, {0.2f, 0.2f, 0.76f}, 480, &rng);  // the seat
+  for (const auto& [x, y] : {std::pair{-0.17f, -0.17f}, {0.17f, -0.17f}, {-0.17f, 0.17f}, {0.17f, 0.17f}}) {
+    AddColumn(&stool, x, y, 0.015f, 0.0f, 0.73f, 8, &rng);
+  }
+  const Planarity seat = PlanarityOf(stool, options);
+  EXPECT_GT(seat.ratio, options.max_planar_ratio);  // the seat dominates...
+  EXPECT_GT(seat.thickness_m, 0.5);                 // ...but the legs reach the floor
+  EXPECT_FALSE(seat.IsPlanar(options));
+}
+
+// A view of a vertical pole one pixel wide at 2 m (nothing behind it within range).
+OrganizedView PoleView(int width, int height) {
+  OrganizedView view;
+  view.width = width;
+  view.height = height;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  view.points_in_camera.assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Constant(nan));
+  const Intrinsics intrinsics;
+  for (int v = 0; v < height; ++v) {
+    const int u = width / 2;
+    const double z = 2.0;
+    view.points_in_camera[static_cast<size_t>(v) * width + u] =
+        Eigen::Vector3f(static_cast<float>((u - width / 2.0) * z / intrinsics.fx),
+                        static_cast<float>((v - height / 2.0) * z / intrinsics.fy), static_cast<float>(z));
+  }
+  return view;
+}
+
+TEST(EdgeNormals, APoleOnePixelWideKeepsItsPointsWithNormalsAcrossIt) {
+  const OrganizedView view = PoleView(40, 30);
+  ReconstructOptions options;
+  size_t degenerate = 0, fallbacks = 0;
+  const OrientedCloud cloud = EstimateViewNormals(view, 0, options, &degenerate, &fallbacks);
+  EXPECT_EQ(cloud.size(), 30u);
+  EXPECT_EQ(fallbacks, 30u);
+  EXPECT_EQ(degenerate, 0u);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_NEAR(cloud.normals[i].norm(), 1.0f, 1e-4f);
+    EXPECT_LT(std::abs(cloud.normals[i].y()), 1e-3f);             // perpendicular to the pole (y)
+    EXPECT_GT(cloud.normals[i].dot(-cloud.points[i].normalized()), 0.99f);  // facing the sensor
+  }
+
+  options.edge_normals = false;  // integral images alone: no normal anywhere on the pole
+  degenerate = fallbacks = 0;
+  EXPECT_EQ(EstimateViewNormals(view, 0, options, &degenerate, &fallbacks).size(), 0u);
+  EXPECT_EQ(degenerate, 30u);
+  EXPECT_EQ(fallbacks, 0u);
+}
+
+TEST(EdgeNormals, ThePlaneBorderGetsThePlaneNormal) {
+  // The integral images leave a border of the smoothing size undefined; the fallback's plane fit
+  // gives those points the plane's normal.
+  OrganizedView view;
+  view.width = 32;
+  view.height = 24;
+  const Eigen::Vector3f normal = Eigen::Vector3f(-0.3f, 0.0f, 1.0f).normalized();  // of z = 1.5 + 0.3 x
+  for (int v = 0; v < view.height; ++v) {
+    for (int u = 0; u < view.width; ++u) {
+      const float x = 0.01f * float(u - 16), y = 0.01f * float(v - 12);
+      view.points_in_camera.emplace_back(x, y, 1.5f + 0.3f * x);
+    }
+  }
+  ReconstructOptions options;
+  size_t degenerate = 0, fallbacks = 0;
+  const OrientedCloud cloud = EstimateViewNormals(view, 0, options, &degenerate, &fallbacks);
+  EXPECT_EQ(cloud.size(), view.points_in_camera.size());
+  EXPECT_GT(fallbacks, 0u);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_GT(std::abs(cloud.normals[i].dot(normal)), 0.999f) << i;
+  }
+}
+
+}  // namespace
+}  // namespace cylhon
