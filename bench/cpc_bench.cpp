@@ -60,6 +60,14 @@ void RunFrame(benchmark::State& state, const ReconstructOptions& options) {
 void BM_ReconstructFrameDefaults(benchmark::State& state) { RunFrame(state, ReconstructOptions()); }
 BENCHMARK(BM_ReconstructFrameDefaults)->Unit(benchmark::kMillisecond);
 
+// The reference for edge_normals' cost: integral-image normals alone (edge points dropped).
+void BM_ReconstructFrameWithoutEdgeNormals(benchmark::State& state) {
+  ReconstructOptions options;
+  options.edge_normals = false;
+  RunFrame(state, options);
+}
+BENCHMARK(BM_ReconstructFrameWithoutEdgeNormals)->Unit(benchmark::kMillisecond);
+
 void BM_ReconstructFrameCovarianceNormals(benchmark::State& state) {
   ReconstructOptions options;
   options.normal_method = NormalMethod::kIntegralCovariance;

@@ -64,7 +64,8 @@ bool EdgeNormal(const OrganizedView& view, int u, int v, int radius_px, double m
   if (count < 3) return false;
   const Eigen::Vector3f mean = sum / static_cast<float>(count);
   const Eigen::Matrix3f covariance = sum_outer / static_cast<float>(count) - mean * mean.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver(covariance);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver;
+  solver.computeDirect(covariance);  // closed form for 3x3: a few times faster than the iterative one
   const Eigen::Vector3f eigenvalues = solver.eigenvalues();  // ascending
   if (!(eigenvalues[2] > 1e-12f)) return false;                // the neighbours coincide
   constexpr float kLineRatio = 0.05f;  // a spread below 5 % of the length across it: a line
