@@ -74,27 +74,32 @@ for dataset in "${DATASETS[@]}"; do
     log "simulate $dataset"
     "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording"
   fi
-  if [[ ! -f $recording/calibration.yml ]]; then
-    log "calibrate $dataset"
-    "$CYLHON" calibrate --recording "$recording" --out "$recording/calibration.yml"
-  fi
+  # Calibration takes seconds and is deterministic: it reruns so a changed calibrate reaches the
+  # results (the same bytes again => reconstruct below sees the same inputs and skips).
+  log "calibrate $dataset"
+  "$CYLHON" calibrate --recording "$recording" --out "$recording/calibration.yml"
+  # reconstruct skips by itself an output whose inputs, options and code are unchanged (inputs_hash).
   candidates=$WORK/candidates/$dataset.h5
-  if [[ ! -f $candidates ]]; then
-    log "reconstruct $dataset"
-    if [[ $JOBS -le 1 ]]; then
-      "$CYLHON" reconstruct --recording "$recording" --out "$candidates"
+  log "reconstruct $dataset"
+  if [[ $JOBS -le 1 ]]; then
+    "$CYLHON" reconstruct --recording "$recording" --out "$candidates"
+  else
+    # One file per shard (named with N, so shards of a run with another JOBS are never mixed in);
+    # each shard skips itself when up to date.
+    shards=() pids=()
+    for ((k = 1; k <= JOBS; k++)); do shards+=("$WORK/candidates/$dataset.shard${k}of$JOBS.h5"); done
+    for ((k = 1; k <= JOBS; k++)); do
+      "$CYLHON" reconstruct --recording "$recording" --shard "$k/$JOBS" --out "${shards[k-1]}" &
+      pids+=($!)
+    done
+    wait_all "reconstruct $dataset" "${pids[@]}"
+    # The experiments key their descriptor caches on the candidates' size and mtime: replace the
+    # merged store only when its bytes change.
+    "$CYLHON" merge --out "$candidates.merging.h5" "${shards[@]}"
+    if cmp -s "$candidates.merging.h5" "$candidates"; then
+      rm -f "$candidates.merging.h5"
     else
-      # One file per shard (named with N, so shards of a run with another JOBS are never mixed in);
-      # a shard whose file exists is complete (written under a temporary name, then renamed).
-      shards=() pids=()
-      for ((k = 1; k <= JOBS; k++)); do shards+=("$WORK/candidates/$dataset.shard${k}of$JOBS.h5"); done
-      for ((k = 1; k <= JOBS; k++)); do
-        [[ -f ${shards[k-1]} ]] && continue
-        "$CYLHON" reconstruct --recording "$recording" --shard "$k/$JOBS" --out "${shards[k-1]}" &
-        pids+=($!)
-      done
-      [[ ${#pids[@]} -eq 0 ]] || wait_all "reconstruct $dataset" "${pids[@]}"
-      "$CYLHON" merge --out "$candidates" "${shards[@]}"
+      mv "$candidates.merging.h5" "$candidates"
     fi
   fi
 done
