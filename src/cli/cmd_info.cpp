@@ -33,6 +33,49 @@ void PrintAttributes(const StoreAttributes& attributes) {
 
 std::string LabelName(int label) { return label == 1 ? "human" : label == 0 ? "object" : "remnant"; }
 
+// Issue 4's measure: every labelled frame of the source recording should yield exactly one candidate
+// matched to its subject; the frames that do not are listed (labels.csv of `source_recording`).
+void PrintFrameAccounting(const CandidateSet& set) {
+  const auto source = set.attributes.find("source_recording");
+  const auto shard = set.attributes.find("shard");
+  if (source == set.attributes.end()) return;
+  const std::string labels_path = source->second + "/labels.csv";
+  if (shard != set.attributes.end() && shard->second != "1/1") {
+    std::printf("  frame accounting: shard %s holds part of the frames (merge the shards first)\n",
+                shard->second.c_str());
+    return;
+  }
+  if (!fs::is_regular_file(labels_path)) {
+    std::printf("  frame accounting: %s not found from here (run info where reconstruct ran)\n",
+                labels_path.c_str());
+    return;
+  }
+  std::map<std::string, int> matched;
+  for (const auto& candidate : set.candidates) {
+    if (candidate.view == -1 && candidate.label >= 0) ++matched[candidate.sample_id];
+  }
+  std::map<std::string, const FrameLabel*> labelled;  // sample id -> its subject's label
+  const std::vector<FrameLabel> labels = ReadLabels(labels_path);
+  for (const auto& label : labels) {
+    if (label.label_class != "human" && label.label_class != "object") continue;
+    labelled.emplace(label.SampleId(), &label);  // the first row of a frame is its subject
+  }
+  std::vector<std::string> others;
+  for (const auto& [sample_id, label] : labelled) {
+    const auto found = matched.find(sample_id);
+    const int count = found == matched.end() ? 0 : found->second;
+    if (count == 1) continue;
+    others.push_back(sample_id + " (" + label->label_class + " " + label->subject + "): " +
+                     std::to_string(count) + " matched");
+  }
+  std::printf("  labelled frames with exactly one matched candidate: %zu of %zu (%.1f %%)\n",
+              labelled.size() - others.size(), labelled.size(),
+              labelled.empty() ? 0.0 : 100.0 * (labelled.size() - others.size()) / labelled.size());
+  constexpr size_t kListed = 30;
+  for (size_t i = 0; i < others.size() && i < kListed; ++i) std::printf("    %s\n", others[i].c_str());
+  if (others.size() > kListed) std::printf("    ... and %zu more\n", others.size() - kListed);
+}
+
 void InfoCandidates(const std::string& path) {
   const CandidateSet set = ReadCandidates(path);
   std::map<int, int> by_view;
@@ -55,6 +98,7 @@ void InfoCandidates(const std::string& path) {
   for (const auto& [label, count] : by_label) std::printf("  CPC %-8s %d\n", label.c_str(), count);
   if (empty) std::printf("  %zu empty clouds\n", empty);
   PrintAttributes(set.attributes);
+  PrintFrameAccounting(set);
 }
 
 void InfoDescriptors(const std::string& path) {

@@ -67,6 +67,11 @@ TEST_F(Pipeline, RunsEndToEndAndEveryFrameYieldsItsSubject) {
   int exactly_one = 0;
   for (const auto& [sample, subject] : subject_of) exactly_one += matched[sample] == 1;
   EXPECT_GE(exactly_one, static_cast<int>(0.98 * subject_of.size())) << exactly_one << " of " << subject_of.size();
+  // `cylhon info` reports the same count from the store and the recording's labels.csv.
+  EXPECT_NE(Cylhon("info " + candidates)
+                .find("labelled frames with exactly one matched candidate: " + std::to_string(exactly_one) +
+                      " of " + std::to_string(subject_of.size())),
+            std::string::npos);
 
   const std::string descriptors = dir_->File("descriptors.h5");
   Cylhon("describe --quiet --candidates " + candidates + " --out " + descriptors);
