@@ -33,7 +33,7 @@ void PrintAttributes(const StoreAttributes& attributes) {
 
 std::string LabelName(int label) { return label == 1 ? "human" : label == 0 ? "object" : "remnant"; }
 
-// Issue 4's measure: every labelled frame of the source recording should yield exactly one candidate
+// Issue 4's measure: every labelled frame of the source recording should yield one candidate per label
 // matched to its subject; the frames that do not are listed (labels.csv of `source_recording`).
 void PrintFrameAccounting(const CandidateSet& set) {
   const auto source = set.attributes.find("source_recording");
@@ -54,21 +54,23 @@ void PrintFrameAccounting(const CandidateSet& set) {
   for (const auto& candidate : set.candidates) {
     if (candidate.view == -1 && candidate.label >= 0) ++matched[candidate.sample_id];
   }
-  std::map<std::string, const FrameLabel*> labelled;  // sample id -> its subject's label
+  // sample id -> its subject's label (the frame's first row) and how many labels it has (clutter)
+  std::map<std::string, std::pair<const FrameLabel*, int>> labelled;
   const std::vector<FrameLabel> labels = ReadLabels(labels_path);
   for (const auto& label : labels) {
     if (label.label_class != "human" && label.label_class != "object") continue;
-    labelled.emplace(label.SampleId(), &label);  // the first row of a frame is its subject
+    auto& entry = labelled.emplace(label.SampleId(), std::make_pair(&label, 0)).first->second;
+    ++entry.second;
   }
   std::vector<std::string> others;
-  for (const auto& [sample_id, label] : labelled) {
+  for (const auto& [sample_id, entry] : labelled) {
     const auto found = matched.find(sample_id);
     const int count = found == matched.end() ? 0 : found->second;
-    if (count == 1) continue;
-    others.push_back(sample_id + " (" + label->label_class + " " + label->subject + "): " +
-                     std::to_string(count) + " matched");
+    if (count == entry.second) continue;
+    others.push_back(sample_id + " (" + entry.first->label_class + " " + entry.first->subject + "): " +
+                     std::to_string(count) + " of " + std::to_string(entry.second) + " labels matched");
   }
-  std::printf("  labelled frames with exactly one matched candidate: %zu of %zu (%.1f %%)\n",
+  std::printf("  labelled frames with one matched candidate per label: %zu of %zu (%.1f %%)\n",
               labelled.size() - others.size(), labelled.size(),
               labelled.empty() ? 0.0 : 100.0 * (labelled.size() - others.size()) / labelled.size());
   constexpr size_t kListed = 30;

@@ -40,17 +40,19 @@ struct FrameSink {
     const std::vector<FrameLabel>& labels = found == labels_by_sample.end() ? kNoLabels : found->second;
     MatchLabels(&candidates, labels, sample_id, options);
     ++frames;
-    bool labelled = false;
-    for (const auto& label : labels) labelled |= label.label_class == "human" || label.label_class == "object";
+    // A frame's labels are its subject and, in cluttered scenes, the clutter objects: each should
+    // come out as one candidate (MatchLabels gives a label to at most one).
+    int expected = 0;
+    for (const auto& label : labels) expected += label.label_class == "human" || label.label_class == "object";
     int matched = 0;
     for (const auto& candidate : candidates) matched += candidate.cpc.label >= 0 ? 1 : 0;
-    if (labelled) {
+    if (expected > 0) {
       ++labelled_frames;
-      if (matched == 1) {
+      if (matched == expected) {
         ++labelled_frames_with_one_match;
       } else {
-        spdlog::warn("{}: {} candidates matched to its label (expected 1), {} candidates in all",
-                     sample_id, matched, candidates.size());
+        spdlog::warn("{}: {} of its {} labels matched to a candidate, {} candidates in all", sample_id,
+                     matched, expected, candidates.size());
       }
     }
     spdlog::debug("{}: {} candidates, {} planes, {:.1f} ms", sample_id, candidates.size(),
@@ -163,8 +165,8 @@ CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& ca
     }
   }
   spdlog::info(
-      "reconstruct: {} frames (shard {}), {} candidate clouds; {} of {} labelled frames with exactly "
-      "one matched candidate; stage totals (ms): back-projection {:.0f}, normals {:.0f}, fusion "
+      "reconstruct: {} frames (shard {}), {} candidate clouds; {} of {} labelled frames with one "
+      "matched candidate per label; stage totals (ms): back-projection {:.0f}, normals {:.0f}, fusion "
       "{:.0f}, planes {:.0f}, clusters {:.0f}; of {} points read, {} got an edge normal, {} were "
       "dropped (no normal)",
       sink.frames, shard.ToString(), set.candidates.size(), sink.labelled_frames_with_one_match,

@@ -69,7 +69,7 @@ TEST_F(Pipeline, RunsEndToEndAndEveryFrameYieldsItsSubject) {
   EXPECT_GE(exactly_one, static_cast<int>(0.98 * subject_of.size())) << exactly_one << " of " << subject_of.size();
   // `cylhon info` reports the same count from the store and the recording's labels.csv.
   EXPECT_NE(Cylhon("info " + candidates)
-                .find("labelled frames with exactly one matched candidate: " + std::to_string(exactly_one) +
+                .find("labelled frames with one matched candidate per label: " + std::to_string(exactly_one) +
                       " of " + std::to_string(subject_of.size())),
             std::string::npos);
 
