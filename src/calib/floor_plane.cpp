@@ -19,7 +19,8 @@ double Threshold(const FloorFitOptions& options, double z_m) {
 }  // namespace
 
 FloorFit FitFloor(const std::vector<uint16_t>& depth_mm, const Intrinsics& intrinsics,
-                  const Rigid3& coarse_world_from_kinect, const FloorFitOptions& options, uint64_t seed) {
+                  const Rigid3& coarse_world_from_kinect, const FloorFitOptions& options,
+                  uint64_t seed) {
   CYLHON_CHECK(depth_mm.size() == static_cast<size_t>(intrinsics.width) * intrinsics.height);
   std::vector<Eigen::Vector3d> points_in_kinect;
   for (int v = 0; v < intrinsics.height; v += options.pixel_stride) {
@@ -30,9 +31,11 @@ FloorFit FitFloor(const std::vector<uint16_t>& depth_mm, const Intrinsics& intri
   }
   FloorFit best;
   if (static_cast<int>(points_in_kinect.size()) < options.min_inliers) return best;
-  const Eigen::Vector3d up_in_kinect = coarse_world_from_kinect.rotation.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_in_kinect =
+      coarse_world_from_kinect.rotation.conjugate() * Eigen::Vector3d::UnitZ();
   const double min_cos = std::cos(options.max_tilt_deg * kPi / 180.0);
-  auto count_inliers = [&](const Eigen::Vector3d& normal, double offset, std::vector<int>* inliers) {
+  auto count_inliers = [&](const Eigen::Vector3d& normal, double offset,
+                           std::vector<int>* inliers) {
     int count = 0;
     for (int i = 0; i < static_cast<int>(points_in_kinect.size()); ++i) {
       const Eigen::Vector3d& point = points_in_kinect[i];
@@ -71,8 +74,8 @@ FloorFit FitFloor(const std::vector<uint16_t>& depth_mm, const Intrinsics& intri
   if (best_count < options.min_inliers) return best;
 
   // Weighted least squares: the plane through the inliers' weighted centroid, normal to their
-  // smallest spread; weights 1 / sigma_z² and a band narrowing to 2 sigma_z (at most 3 inlier thresholds), so that far, noisy
-  // readings and the foot of the walls do not tilt it.
+  // smallest spread; weights 1 / sigma_z² and a band narrowing to 2 sigma_z (at most 3 inlier
+  // thresholds), so that far, noisy readings and the foot of the walls do not tilt it.
   for (int round = 0; round < 5; ++round) {
     const double band = round == 0 ? 1.0 : 2.0 / 3.0;
     std::vector<int> inliers;
@@ -98,7 +101,8 @@ FloorFit FitFloor(const std::vector<uint16_t>& depth_mm, const Intrinsics& intri
       const Eigen::Vector3d offset = points_in_kinect[inliers[j]] - centroid;
       scatter += weights[j] * offset * offset.transpose();
     }
-    Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
+    Eigen::Vector3d normal =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
     if (normal.dot(up_in_kinect) < 0) normal = -normal;
     best_normal = normal;
     best_offset = -normal.dot(centroid);
@@ -118,7 +122,8 @@ Rigid3 LevelWorldOnFloor(const FloorFit& floor, const Rigid3& world_from_kinect)
   CYLHON_CHECK(floor.found);
   // The plane in the coarse world: n_w · x_w + d_w = 0, with x_k = kinect_from_world x_w.
   const Eigen::Vector3d normal_in_world = world_from_kinect.rotation * floor.normal_in_kinect;
-  const double offset_in_world = floor.offset_m - normal_in_world.dot(world_from_kinect.translation);
+  const double offset_in_world =
+      floor.offset_m - normal_in_world.dot(world_from_kinect.translation);
   const Eigen::Quaterniond level =
       Eigen::Quaterniond::FromTwoVectors(normal_in_world, Eigen::Vector3d::UnitZ());
   // A floor point x_w has (level x_w)_z = n_w · x_w = −d_w, so shifting z by d_w puts it at 0.

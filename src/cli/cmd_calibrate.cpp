@@ -1,5 +1,5 @@
-// cylhon calibrate --recording DIR [--out FILE]: Ceres refinement of every Kinect's world_from_kinect
-// from the calibration-target session (calib/calibrate.h). Owns [calibrate].
+// cylhon calibrate --recording DIR [--out FILE]: Ceres refinement of every Kinect's
+// world_from_kinect from the calibration-target session (calib/calibrate.h). Owns [calibrate].
 #include <cstdio>
 #include <filesystem>
 
@@ -26,16 +26,22 @@ int RunCalibrate(const CommandContext& context) {
   const std::vector<KinectTargetFrames> frames = ReadCalibrationTarget(recording, &initial);
   spdlog::info("calibrate: {} Kinects, {} target frames each, from {}", frames.size(),
                frames.front().depth_mm.size(), recording);
-  CalibrationResult result = Calibrate(frames, initial, options, static_cast<uint64_t>(context.run.seed));
+  std::vector<SceneCapture> scene;
+  if (options.stage_b) {
+    scene = ReadSceneCaptures(recording, initial, options.stage_b_captures);
+    spdlog::info("calibrate: stage B on the first frame of {} sessions", scene.size());
+  }
+  CalibrationResult result =
+      Calibrate(frames, initial, options, static_cast<uint64_t>(context.run.seed), scene);
   // ground_truth.yml (simulator only) serves the report alone, never the estimate.
   const std::string truth_path = GroundTruthPath(recording);
   if (std::filesystem::is_regular_file(truth_path)) {
     const Calibration truth = ReadCalibration(truth_path);
     CheckKinectCount(truth, static_cast<int>(initial.kinects.size()), truth_path);
-    AddGroundTruth(result.calibration, truth, &result.report);
+    AddGroundTruth(result.calibration, truth, &result.report, &result.stage_a_calibration);
   }
-  result.calibration.provenance = std::string("cylhon ") + Version() + " (commit " + GitCommit() + ") " +
-                                  result.calibration.provenance + "; [calibrate] " +
+  result.calibration.provenance = std::string("cylhon ") + Version() + " (commit " + GitCommit() +
+                                  ") " + result.calibration.provenance + "; [calibrate] " +
                                   CalibrateOptionsBinding().Format(options);
   WriteCalibration(out_path, result.calibration);
   std::fputs(result.report.ToText().c_str(), stdout);
@@ -44,7 +50,8 @@ int RunCalibrate(const CommandContext& context) {
 }
 
 const bool kRegistered =
-    RegisterCommand({"calibrate", "refine every Kinect's extrinsics with Ceres (calibration.yml)",
+    RegisterCommand({"calibrate",
+                     "refine every Kinect's extrinsics with Ceres (calibration.yml)",
                      "cylhon calibrate --recording DIR [--out FILE]",
                      [](po::options_description& options) {
                        options.add_options()("recording", po::value<std::string>(),

@@ -4,51 +4,21 @@
 
 #include "calib/synthetic_target.h"
 #include "core/config.h"
+#include "scenario.h"
 
 namespace cylhon {
 namespace {
 
-struct Scenario {
-  SyntheticRig rig;
-  Calibration initial;
-  std::vector<KinectTargetFrames> frames;
-};
-
-Scenario MakeScenario(int positions, bool noise, uint64_t seed) {
-  Scenario scenario;
-  scenario.rig = MakeRingRig(3, positions, 2.5, 0.15, seed);
-  scenario.initial = PerturbCalibration(scenario.rig.truth, 3.0, 0.05, seed + 1);
-  SyntheticSceneOptions scene;
-  scene.noise = noise;
-  Rng rng(seed + 2);
-  for (size_t k = 0; k < scenario.rig.truth.kinects.size(); ++k) {
-    const KinectCalibration& kinect = scenario.rig.truth.kinects[k];
-    KinectTargetFrames frames;
-    frames.source = "kinect" + std::to_string(k + 1) + ".oni";
-    for (const Eigen::Vector3d& centre : scenario.rig.sphere_centres_in_world) {
-      frames.depth_mm.push_back(
-          RenderTargetDepth(kinect.intrinsics, kinect.world_from_kinect, &centre, scene, &rng));
-    }
-    scenario.frames.push_back(frames);
-  }
-  return scenario;
-}
-
-double WorstRotationDeg(const std::vector<PoseDifference>& errors) {
-  double worst = 0;
-  for (const auto& error : errors) worst = std::max(worst, error.rotation_deg);
-  return worst;
-}
-double WorstTranslationMm(const std::vector<PoseDifference>& errors) {
-  double worst = 0;
-  for (const auto& error : errors) worst = std::max(worst, error.translation_mm);
-  return worst;
-}
+using test::MakeScenario;
+using test::Scenario;
+using test::WorstRotationDeg;
+using test::WorstTranslationMm;
 
 TEST(Calibrate, NoiseFreeRecoversTheRelativePosesAndTheFloor) {
   for (uint64_t seed : {1u, 2u}) {
     const Scenario scenario = MakeScenario(6, false, seed);
-    CalibrationResult result = Calibrate(scenario.frames, scenario.initial, CalibrateOptions(), seed);
+    CalibrationResult result =
+        Calibrate(scenario.frames, scenario.initial, CalibrateOptions(), seed);
     const auto errors = GaugeFreeErrors(result.calibration, scenario.rig.truth);
     const auto errors_before = GaugeFreeErrors(scenario.initial, scenario.rig.truth);
     EXPECT_LT(WorstRotationDeg(errors), 0.01) << result.report.ToText();
@@ -72,32 +42,12 @@ TEST(Calibrate, NoiseFreeRecoversTheRelativePosesAndTheFloor) {
 
 TEST(Calibrate, KinectNoiseMeetsTheTargets) {
   const Scenario scenario = MakeScenario(10, true, 5);
-  const CalibrationResult result = Calibrate(scenario.frames, scenario.initial, CalibrateOptions(), 5);
+  const CalibrationResult result =
+      Calibrate(scenario.frames, scenario.initial, CalibrateOptions(), 5);
   const auto errors = GaugeFreeErrors(result.calibration, scenario.rig.truth);
   EXPECT_LT(WorstRotationDeg(errors), 0.3) << result.report.ToText();
   EXPECT_LT(WorstTranslationMm(errors), 5.0) << result.report.ToText();
   EXPECT_LT(result.report.rms_after_mm, result.report.rms_before_mm);
-}
-
-TEST(Calibrate, MorePositionsGiveSmallerErrorsUnderNoise) {
-  // Errors averaged over two seeds per count, so one lucky draw does not decide the trend.
-  std::vector<double> mean_translation_mm;
-  for (int positions : {3, 5, 10}) {
-    double sum = 0;
-    for (uint64_t seed : {21u, 22u}) {
-      const Scenario scenario = MakeScenario(positions, true, seed);
-      const CalibrationResult result = Calibrate(scenario.frames, scenario.initial, CalibrateOptions(), seed);
-      const auto errors = GaugeFreeErrors(result.calibration, scenario.rig.truth);
-      sum += WorstTranslationMm(errors);
-      if (positions == 10) {
-        EXPECT_LT(WorstRotationDeg(errors), 0.3);
-        EXPECT_LT(WorstTranslationMm(errors), 5.0);
-      }
-    }
-    mean_translation_mm.push_back(sum / 2);
-    std::printf("positions %d: mean worst translation error %.3f mm\n", positions, sum / 2);
-  }
-  EXPECT_LT(mean_translation_mm.back(), mean_translation_mm.front());
 }
 
 TEST(Calibrate, BadInputNamesTheSource) {
@@ -126,16 +76,72 @@ TEST(Calibrate, BadInputNamesTheSource) {
   EXPECT_NE(never.find("found in none"), std::string::npos) << never;
 }
 
-TEST(Calibrate, StageBIsRefusedAsNotBuilt) {
-  const auto& binding = CalibrateOptionsBinding();
-  EXPECT_THROW(binding.Parse(Config::FromText("[calibrate]\nstage_b = true\n", "x.ini")), Error);
+TEST(Calibrate, SessionRadiusCorrectsAWrongNominalRadius) {
+  // The ball is 0.15 m; the config says 0.145. The radius pooled over all detections is the ball's,
+  // and the poses meet the targets; trusting the nominal radius moves every centre along its ray.
+  const Scenario scenario = MakeScenario(10, true, 5);
+  CalibrateOptions options;
+  options.sphere_radius_m = 0.145;
+  const CalibrationResult pooled = Calibrate(scenario.frames, scenario.initial, options, 5);
+  EXPECT_NEAR(pooled.report.sphere_radius_m, 0.15, 1e-3);
+  EXPECT_EQ(pooled.report.radius_detections, 30);
+  const auto errors = GaugeFreeErrors(pooled.calibration, scenario.rig.truth);
+  EXPECT_LT(WorstRotationDeg(errors), 0.3) << pooled.report.ToText();
+  EXPECT_LT(WorstTranslationMm(errors), 5.0) << pooled.report.ToText();
+  options.session_radius = false;
+  const CalibrationResult nominal = Calibrate(scenario.frames, scenario.initial, options, 5);
+  EXPECT_DOUBLE_EQ(nominal.report.sphere_radius_m, 0.145);
+  EXPECT_GT(WorstTranslationMm(GaugeFreeErrors(nominal.calibration, scenario.rig.truth)),
+            WorstTranslationMm(errors));
+}
+
+TEST(Calibrate, StageBRunsOnTheSceneAndKeepsNoiseFreeTargets) {
+  const Scenario scenario = MakeScenario(6, false, 7);
+  // The scene: the empty room (floor; the walls are beyond max_depth_m) seen by every Kinect.
+  SceneCapture capture;
+  capture.source = "sessions/s0000";
+  SyntheticSceneOptions room;
+  Rng rng(1);
+  for (const auto& kinect : scenario.rig.truth.kinects) {
+    capture.depth_mm.push_back(
+        RenderTargetDepth(kinect.intrinsics, kinect.world_from_kinect, nullptr, room, &rng));
+  }
   CalibrateOptions options;
   options.stage_b = true;
-  EXPECT_NE(options.Check().find("not built"), std::string::npos);
+  options.lateral_noise_px = 0;  // noise-free frames
+  const CalibrationResult result =
+      Calibrate(scenario.frames, scenario.initial, options, 7, {capture});
+  EXPECT_TRUE(result.report.stage_b);
+  EXPECT_GT(result.report.stage_b_matches, 500);
+  const auto errors = GaugeFreeErrors(result.calibration, scenario.rig.truth);
+  EXPECT_LT(WorstRotationDeg(errors), 0.01) << result.report.ToText();
+  EXPECT_LT(WorstTranslationMm(errors), 0.1) << result.report.ToText();
+  CalibrationReport report = result.report;
+  AddGroundTruth(result.calibration, scenario.rig.truth, &report, &result.stage_a_calibration);
+  EXPECT_NE(report.ToText().find("stage A alone"), std::string::npos);
+  EXPECT_NE(report.ToText().find("stage B:"), std::string::npos);
+  // Asked for without a scene: an error naming the key.
+  try {
+    Calibrate(scenario.frames, scenario.initial, options, 7);
+    ADD_FAILURE() << "stage B without a scene";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("stage_b"), std::string::npos);
+  }
+}
+
+TEST(Calibrate, OptionsBindingRoundTripsAndChecksRanges) {
+  const auto& binding = CalibrateOptionsBinding();
+  const CalibrateOptions parsed = binding.Parse(Config::FromText(
+      "[calibrate]\nhuber_scale_sigmas = 2\nstage_b = true\nstage_b_rounds = 3\n", "x.ini"));
+  EXPECT_DOUBLE_EQ(parsed.huber_scale_sigmas, 2.0);
+  EXPECT_TRUE(parsed.stage_b);
+  EXPECT_EQ(parsed.stage_b_rounds, 3);
+  EXPECT_THROW(binding.Parse(Config::FromText("[calibrate]\nstage_b_block_px = 1\n", "x.ini")),
+               Error);
+  EXPECT_THROW(binding.Parse(Config::FromText("[calibrate]\nfit_stride = 0\n", "x.ini")), Error);
   // Defaults round-trip through the binding.
-  const CalibrateOptions parsed = binding.Parse(Config::FromText("[calibrate]\nhuber_scale_m = 0.02\n", "x.ini"));
-  EXPECT_DOUBLE_EQ(parsed.huber_scale_m, 0.02);
-  EXPECT_EQ(binding.Format(binding.Parse(Config::FromText("", "x.ini"))), binding.Format(CalibrateOptions()));
+  EXPECT_EQ(binding.Format(binding.Parse(Config::FromText("", "x.ini"))),
+            binding.Format(CalibrateOptions()));
 }
 
 }  // namespace

@@ -1,10 +1,9 @@
-#include "calib/calibration_target.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "calib/calibration_target.h"
 #include "calib/synthetic_target.h"
 #include "core/error.h"
 #include "io/oni.h"
@@ -17,8 +16,9 @@ namespace fs = std::filesystem;
 
 // A recording folder with recording.ini and calibration_initial.yml for `kinects` Kinects.
 std::string MakeRecording(const std::string& name, int kinects_in_ini, int kinects_in_calibration) {
-  const std::string folder = (fs::temp_directory_path() / ("cylhon_calib_" + name + "_" +
-                                                            std::to_string(::getpid()))).string();
+  const std::string folder =
+      (fs::temp_directory_path() / ("cylhon_calib_" + name + "_" + std::to_string(::getpid())))
+          .string();
   fs::remove_all(folder);
   fs::create_directories(folder + "/calibration_target");
   RecordingInfo info;
@@ -26,7 +26,8 @@ std::string MakeRecording(const std::string& name, int kinects_in_ini, int kinec
   info.has_oni = true;
   info.sessions = {"s1"};
   WriteRecordingInfo(folder, info);
-  WriteCalibration(InitialCalibrationPath(folder), MakeRingRig(kinects_in_calibration, 0, 2.5, 0.15, 1).truth);
+  WriteCalibration(InitialCalibrationPath(folder),
+                   MakeRingRig(kinects_in_calibration, 0, 2.5, 0.15, 1).truth);
   return folder;
 }
 
@@ -61,6 +62,20 @@ TEST(CalibrationTargetBadInput, CorruptOniIsNamed) {
   for (int k = 1; k <= 2; ++k) std::ofstream(CalibrationOniPath(recording, k)) << "not an oni file";
   const std::string error = ErrorOf(recording);
   EXPECT_NE(error.find("kinect1.oni"), std::string::npos) << error;
+  fs::remove_all(recording);
+}
+
+TEST(CalibrationTargetBadInput, MissingSceneFileIsNamed) {
+  // Stage B's scene: the first session's kinect1.oni does not exist.
+  const std::string recording = MakeRecording("scene", 2, 2);
+  const Calibration initial = ReadCalibration(InitialCalibrationPath(recording));
+  std::string error;
+  try {
+    ReadSceneCaptures(recording, initial, 1);
+  } catch (const Error& caught) {
+    error = caught.what();
+  }
+  EXPECT_NE(error.find("s1/kinect1.oni"), std::string::npos) << error;
   fs::remove_all(recording);
 }
 
