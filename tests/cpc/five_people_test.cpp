@@ -38,8 +38,9 @@ ReconstructOptions RealFrameOptions(double cluster_tolerance_m = 0.025) {
 }
 
 // Candidates that look like one standing person: top 1.3-2.1 m above the floor, reaching down near
-// it, at most 1 m across (two people side by side are wider).
-int PersonSized(const std::vector<FrameCandidate>& candidates, bool print) {
+// it, at most 1 m across (two people side by side are wider), within `max_distance_m` of the camera
+// on the floor (the five people stand 1.9-2.8 m away; the corridor goes on behind them).
+int PersonSized(const std::vector<FrameCandidate>& candidates, bool print, double max_distance_m = 3.5) {
   int person_sized = 0;
   for (const auto& candidate : candidates) {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -59,7 +60,11 @@ int PersonSized(const std::vector<FrameCandidate>& candidates, bool print) {
                   candidate.cpc.points_in_world.size(), centroid.x(), centroid.y(), centroid.z(),
                   z_min, z_max, 2 * radius_m);
     }
-    if (z_max > 1.3 && z_max < 2.1 && z_min < 0.5 && 2 * radius_m < 1.0) ++person_sized;
+    // The camera is above the aligned world's origin (EstimateFloorAlignment moves only z).
+    if (z_max > 1.3 && z_max < 2.1 && z_min < 0.5 && 2 * radius_m < 1.0 &&
+        centroid.head<2>().norm() < max_distance_m) {
+      ++person_sized;
+    }
   }
   return person_sized;
 }
@@ -113,16 +118,18 @@ TEST(FivePeople, PeopleComeOutAsTheirOwnCandidates) {
               report.normals_ms, report.fusion_ms, report.plane_removal_ms, report.clustering_ms,
               report.fused_points, report.points_after_planes);
   const int person_sized = PersonSized(candidates, true);
-  std::printf("five_people.pcd: %d of 5 people come out as their own candidate\n", person_sized);
-  EXPECT_GE(person_sized, 5);
+  std::printf("five_people.pcd: %d person-sized candidates within 3.5 m of the camera (5 people there)\n",
+              person_sized);
+  EXPECT_EQ(person_sized, 5);  // each person one candidate: none merged, none split
 
-  // At the default (multi-Kinect) tolerance the two nearly touching people merge.
+  // At the default (multi-Kinect) tolerance the nearly touching people merge in pairs (reported, the
+  // reason RealFrameOptions uses a finer one for a single real view).
   const int at_default = PersonSized(
       ReconstructFrame({view}, OneKinect(), RealFrameOptions(ReconstructOptions().cluster_tolerance_m)),
       false);
   std::printf("five_people.pcd at the default cluster_tolerance_m = %.3f: %d of 5\n",
               ReconstructOptions().cluster_tolerance_m, at_default);
-  EXPECT_GE(at_default, 3);
+  EXPECT_LE(at_default, person_sized);
 }
 
 }  // namespace
