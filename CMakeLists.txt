@@ -20,6 +20,10 @@ option(CYLHON_SANITIZE "Comma-separated -fsanitize= list (e.g. address,undefined
 if(CYLHON_SANITIZE)
   add_compile_options(-fsanitize=${CYLHON_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CYLHON_SANITIZE})
+  # Under ASan, Eigen stops trusting malloc's alignment and frees with its own offset scheme, while
+  # Debian's PCL (built without ASan) uses plain malloc/free: blocks then cross the two and ASan reports
+  # bad frees inside PCL. ASan's malloc is 16-byte aligned like glibc's, so tell Eigen so.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # ---- dependencies (Debian 12 packages; see scripts/install_deps.sh) ----
