@@ -9,29 +9,6 @@
 namespace cylhon {
 namespace {
 
-/// The ground-plane footprint (centroid, radius about it) and the z range of one cluster.
-struct Footprint {
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  double radius_m = 0;
-  double z_min = std::numeric_limits<double>::max();
-  double z_max = -std::numeric_limits<double>::max();
-};
-
-Footprint FootprintOf(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices) {
-  Footprint footprint;
-  for (int i : indices) {
-    footprint.centroid += points[i].head<2>().cast<double>();
-    footprint.z_min = std::min(footprint.z_min, static_cast<double>(points[i].z()));
-    footprint.z_max = std::max(footprint.z_max, static_cast<double>(points[i].z()));
-  }
-  footprint.centroid /= static_cast<double>(indices.size());
-  for (int i : indices) {
-    footprint.radius_m =
-        std::max(footprint.radius_m, (points[i].head<2>().cast<double>() - footprint.centroid).norm());
-  }
-  return footprint;
-}
-
 /// True when one footprint circle lies inside the other's (+ margin) and their z ranges overlap by at
 /// most `max_z_overlap` of the lower cluster's height: one sits above the other.
 bool Stacked(const Footprint& a, const Footprint& b, const ReconstructOptions& options) {
@@ -47,6 +24,21 @@ bool Stacked(const Footprint& a, const Footprint& b, const ReconstructOptions& o
 }
 
 }  // namespace
+
+Footprint FootprintOf(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices) {
+  Footprint footprint;
+  for (int i : indices) {
+    footprint.centroid += points[i].head<2>().cast<double>();
+    footprint.z_min = std::min(footprint.z_min, static_cast<double>(points[i].z()));
+    footprint.z_max = std::max(footprint.z_max, static_cast<double>(points[i].z()));
+  }
+  footprint.centroid /= static_cast<double>(indices.size());
+  for (int i : indices) {
+    footprint.radius_m =
+        std::max(footprint.radius_m, (points[i].head<2>().cast<double>() - footprint.centroid).norm());
+  }
+  return footprint;
+}
 
 std::vector<std::vector<int>> MergeStackedClusters(const std::vector<Eigen::Vector3f>& points,
                                                    std::vector<std::vector<int>> clusters,

@@ -8,6 +8,7 @@
 #include <limits>
 #include <algorithm>
 #include <map>
+#include <numeric>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -40,22 +41,13 @@ struct ClusterShape {
 };
 
 ClusterShape ShapeOf(const std::vector<Eigen::Vector3f>& points) {
+  std::vector<int> all(points.size());
+  std::iota(all.begin(), all.end(), 0);
+  const Footprint footprint = FootprintOf(points, all);
   ClusterShape shape;
-  float z_min = std::numeric_limits<float>::max(), z_max = -std::numeric_limits<float>::max();
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  for (const auto& point : points) {
-    z_min = std::min(z_min, point.z());
-    z_max = std::max(z_max, point.z());
-    centroid += point.head<2>().cast<double>();
-  }
-  centroid /= static_cast<double>(points.size());
-  double radius_m = 0;
-  for (const auto& point : points) {
-    radius_m = std::max(radius_m, (point.head<2>().cast<double>() - centroid).norm());
-  }
-  shape.top_m = z_max;
-  shape.height_m = z_max - z_min;
-  shape.footprint_m = 2 * radius_m;
+  shape.top_m = footprint.z_max;
+  shape.height_m = footprint.z_max - footprint.z_min;
+  shape.footprint_m = 2 * footprint.radius_m;
   return shape;
 }
 

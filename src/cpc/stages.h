@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,16 @@ OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions&
 /// the cluster_min_points / cluster_max_points bounds apply.
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
                                                 const ReconstructOptions& options);
+
+/// \brief The ground-plane footprint (centroid, radius about it) and the z range of a cluster.
+struct Footprint {
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  double radius_m = 0;
+  double z_min = std::numeric_limits<double>::max();
+  double z_max = -std::numeric_limits<double>::max();
+};
+/// \brief The footprint of points[indices] (indices not empty).
+Footprint FootprintOf(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices);
 
 /// \brief Merges clusters that sit one above the other: a fragment whose ground-plane footprint
 /// circle lies inside another cluster's (+ merge_margin_m) and whose z range overlaps it by at most
