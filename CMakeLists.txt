@@ -193,9 +193,15 @@ foreach(test_source ${test_sources})
   if(test_name MATCHES "slurm")
     list(APPEND labels slurm)
   endif()
-  string(REPLACE ";" "\\;" labels "${labels}")  # keep every label through gtest_discover_tests
-  gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work
-                       PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work DISCOVERY_TIMEOUT 60
+                       TEST_LIST ${target}_TESTS)
+  # gtest_discover_tests flattens a list-valued LABELS property (CMake 3.25 wrote "LABELS io unit
+  # badinput": one label, then a property named "unit"), so the labels are set by a second include
+  # file that CTest reads after the discovered tests, over the names they listed.
+  set(labels_file ${CMAKE_BINARY_DIR}/test_labels/${target}.cmake)
+  file(WRITE ${labels_file}
+       "if(${target}_TESTS)\n  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
 
