@@ -2,6 +2,7 @@
 
 #include <svm.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -184,6 +185,17 @@ bool SvmModel::has_probability() const {
 int SvmModel::support_vectors() const {
   CYLHON_CHECK(impl_ != nullptr);
   return svm_get_nr_sv(impl_->model);
+}
+
+int SvmModel::max_feature_index() const {
+  CYLHON_CHECK(impl_ != nullptr);
+  int largest = 0;
+  for (int sv = 0; sv < impl_->model->l; ++sv) {
+    for (const svm_node* node = impl_->model->SV[sv]; node->index != -1; ++node) {
+      largest = std::max(largest, node->index);
+    }
+  }
+  return largest;
 }
 
 double SvmModel::DecisionValue(const float* row, int dimension) const {

@@ -52,6 +52,9 @@ class SvmModel {
   bool empty() const { return impl_ == nullptr; }
   bool has_probability() const;
   int support_vectors() const;
+  /// \brief The largest 1-based feature index any support vector uses (0 without support vectors):
+  /// descriptors of a smaller dimension cannot be what the model was trained on.
+  int max_feature_index() const;
   /// \brief The decision value of one descriptor row; > 0 means human.
   double DecisionValue(const float* row, int dimension) const;
   /// \brief P(human) of one descriptor row (libsvm -b 1); needs has_probability().

@@ -1,15 +1,20 @@
 // cylhon evaluate --model FILE --descriptors FILE --out scores.h5: scores every candidate (the best
 // P(human) over its hypotheses, paper §2.3), prints P/R/F and AUC with bootstrap intervals and the
-// orientation metrics (§3.4) on stdout, writes scores.h5. Owns [eval].
+// orientation metrics (§3.4) on stdout, writes scores.h5. Refuses descriptors of another layout than
+// the model's (model.svm.descriptors). Owns [eval].
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "classify/candidate_scores.h"
+#include "classify/model_descriptors.h"
 #include "classify/scores_store.h"
 #include "classify/svm_model.h"
 #include "cli/command.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
 #include "eval/eval_options.h"
@@ -71,6 +76,24 @@ void PrintGroup(const std::string& name, const std::vector<CandidateScore>& scor
   }
 }
 
+// Refuses descriptors whose layout is not the one the model was trained on (model_descriptors.h);
+// a model from elsewhere (no layout file) gets the one check its support vectors allow.
+void CheckDescriptorsFitModel(const SvmModel& model, const std::string& model_path,
+                              const DescriptorSet& set, const std::string& descriptors_path) {
+  const std::string layout_path = ModelLayoutPath(model_path);
+  if (std::filesystem::exists(layout_path)) {
+    CheckSameLayout(DescriptorLayout(set), ParseModelLayout(ReadTextFile(layout_path), layout_path),
+                    descriptors_path, layout_path);
+    return;
+  }
+  spdlog::warn("evaluate: {} has no {} (not written by cylhon train): only the dimension is checked",
+               model_path, layout_path);
+  if (model.max_feature_index() > set.dimension) {
+    throw Error(descriptors_path + ": dimension " + std::to_string(set.dimension) + " but " + model_path +
+                " uses feature " + std::to_string(model.max_feature_index()));
+  }
+}
+
 int RunEvaluate(const CommandContext& context) {
   const std::string model_path = RequiredArg(context, "model");
   const std::string descriptors_path = RequiredArg(context, "descriptors");
@@ -79,6 +102,7 @@ int RunEvaluate(const CommandContext& context) {
 
   const SvmModel model = SvmModel::Load(model_path);
   const DescriptorSet set = ReadDescriptors(descriptors_path);
+  CheckDescriptorsFitModel(model, model_path, set, descriptors_path);
   spdlog::info("evaluate: {} rows of dimension {} from {}", set.rows(), set.dimension,
                descriptors_path);
   const std::vector<CandidateScore> scores =

@@ -1,13 +1,16 @@
 // cylhon train --descriptors FILE --out model.svm: the libsvm classifier of paper §2.3, with the
-// grid search over C and γ (subject-grouped cross-validation on the training data only). Owns
-// [svm].
+// grid search over C and γ (subject-grouped cross-validation on the training data only), and
+// model.svm.descriptors beside it (the descriptor layout it was trained on). Owns [svm].
 #include <cstdio>
 #include <string>
 
+#include "classify/model_descriptors.h"
 #include "classify/svm_options.h"
 #include "classify/training.h"
 #include "cli/command.h"
+#include "core/atomic_file.h"
 #include "core/log.h"
+#include "core/version.h"
 #include "io/stores.h"
 
 namespace cylhon::cli {
@@ -24,7 +27,15 @@ int RunTrain(const CommandContext& context) {
   TrainSummary summary;
   const SvmModel model = TrainClassifier(set, options, static_cast<uint64_t>(context.run.seed),
                                          context.run.threads, &summary);
-  model.Save(model_path);
+  // The model and its layout file are both written under temporary names and renamed one after the
+  // other, so a failed run leaves neither.
+  AtomicOutput layout_output(ModelLayoutPath(model_path)), model_output(model_path);
+  WriteTextFileAtomically(layout_output.temp_path(),
+                          FormatModelLayout(DescriptorLayout(set), descriptors_path,
+                                            std::string("cylhon train ") + Version() + ", commit " + GitCommit()));
+  model.Save(model_output.temp_path());
+  layout_output.Commit();
+  model_output.Commit();
 
   std::printf("training rows: %d human (true front), %d object (hypotheses), %d subjects\n",
               summary.human_rows, summary.object_rows, summary.subjects);
@@ -43,6 +54,7 @@ int RunTrain(const CommandContext& context) {
   std::printf("model: C %.6g%s, %d support vectors%s -> %s\n", summary.c, gamma_text.c_str(),
               model.support_vectors(), model.has_probability() ? ", probability model" : "",
               model_path.c_str());
+  std::printf("descriptor layout -> %s\n", ModelLayoutPath(model_path).c_str());
   return 0;
 }
 

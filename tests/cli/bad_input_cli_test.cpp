@@ -1,5 +1,6 @@
 // Bad input through the real CLI (issue 9): `cylhon info` on broken stores and recording folders,
-// `cylhon describe` / `reconstruct` on broken inputs. Each must exit 1 with one line on stderr that
+// `cylhon describe` / `reconstruct` on broken inputs, configs with unknown or out-of-range keys,
+// `cylhon evaluate` on descriptors made with other options than the model's. Each must exit 1 with one line on stderr that
 // names the bad file, and must not create its output file. Inputs are made here: a small simulated
 // recording (generated assets, one frame per capture) and files broken from it.
 #include <hdf5.h>
@@ -34,6 +35,19 @@ void ExpectRefused(const std::string& arguments, const fs::path& file) {
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one line expected:\n" << err;
   EXPECT_NE(err.find(file.filename().string()), std::string::npos)
       << "stderr does not name " << file << ":\n" << err;
+}
+
+/// Exit 1, exactly one line on stderr (after `warnings` warning lines), and it contains every one
+/// of `texts`.
+void ExpectRefusedSaying(const std::string& arguments, const std::vector<std::string>& texts,
+                         int warnings = 0) {
+  std::string err;
+  const int status = RunStderr(arguments, &err);
+  EXPECT_EQ(status, 1) << arguments << "\n" << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1 + warnings) << "one line expected:\n" << err;
+  for (const std::string& text : texts) {
+    EXPECT_NE(err.find(text), std::string::npos) << "stderr does not say '" << text << "':\n" << err;
+  }
 }
 
 void Truncate(const fs::path& path, double fraction) {
@@ -209,6 +223,64 @@ TEST_F(BadInputCli, DescribeRefusesBadCandidatesAndWritesNothing) {
   const fs::path missing = File("no_such_candidates.h5");
   ExpectRefused("describe --candidates " + missing.string() + " --out " + out.string(), missing);
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(BadInputCli, ConfigWithUnknownWrongTypeOrOutOfRangeKeysIsRefused) {
+  const fs::path out = File("descriptors_from_bad_config.h5");
+  const std::string describe = "describe --candidates " + candidates_.string() + " --out " + out.string();
+  const fs::path typo = File("typo.ini");
+  std::ofstream(typo) << "[descriptor]\nradial_cut = 5\n";
+  ExpectRefusedSaying(describe + " --config " + typo.string(), {"typo.ini:2", "radial_cut", "radial_cuts"});
+  const fs::path section = File("section.ini");
+  std::ofstream(section) << "[descriptors]\nradial_cuts = 5\n";
+  ExpectRefusedSaying(describe + " --config " + section.string(), {"section.ini", "[descriptors]"});
+  ExpectRefusedSaying(describe + " --set descriptor.radial_cuts=five", {"[descriptor] radial_cuts", "five"});
+  ExpectRefusedSaying(describe + " --set descriptor.radial_cuts=0", {"[descriptor] radial_cuts", "out of range"});
+  ExpectRefusedSaying(describe + " --set descriptor.height_m=nan", {"[descriptor] height_m", "nan"});
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(BadInputCli, EvaluateRefusesDescriptorsOfAnotherLayoutThanTheModel) {
+  const fs::path same = File("descriptors_default.h5"), other = File("descriptors_radial4.h5");
+  const fs::path tiny = File("descriptors_1x1.h5");
+  std::string err;
+  const std::string describe = "describe --candidates " + candidates_.string();
+  ASSERT_EQ(RunStderr(describe + " --out " + same.string(), &err), 0) << err;
+  ASSERT_EQ(RunStderr(describe + " --set descriptor.radial_cuts=4 --out " + other.string(), &err), 0) << err;
+  ASSERT_EQ(RunStderr(describe + " --set descriptor.radial_cuts=1 --set descriptor.azimuth_cuts=1 --out " +
+                          tiny.string(), &err),
+            0)
+      << err;
+  const fs::path model = File("model.svm");
+  ASSERT_EQ(RunStderr("train --descriptors " + same.string() + " --set svm.grid_search=false --out " +
+                          model.string(), &err),
+            0)
+      << err;
+  ASSERT_TRUE(fs::exists(model.string() + ".descriptors"));
+
+  const fs::path scores = File("scores_layout.h5");
+  const std::string evaluate = "evaluate --model " + model.string() + " --out " + scores.string();
+  EXPECT_EQ(RunStderr(evaluate + " --descriptors " + same.string(), &err), 0) << err;  // the control
+  fs::remove(scores);
+  ExpectRefusedSaying(evaluate + " --descriptors " + other.string(),
+                      {"descriptors_radial4.h5", "descriptor.radial_cuts is 4", "trained on 5"});
+  EXPECT_FALSE(fs::exists(scores));
+  // The first layout option that differs is named, not just the dimension that follows from it.
+  ExpectRefusedSaying(evaluate + " --descriptors " + tiny.string(),
+                      {"descriptors_1x1.h5", "descriptor.azimuth_cuts is 1 but the model was trained on 8"});
+
+  // A model without its layout file (e.g. from svm-train): only the dimension can be checked.
+  const fs::path bare = File("bare.svm");
+  fs::copy_file(model, bare, fs::copy_options::overwrite_existing);
+  ExpectRefusedSaying("evaluate --model " + bare.string() + " --out " + scores.string() + " --descriptors " +
+                          tiny.string(),
+                      {"descriptors_1x1.h5", "dimension 64", "bare.svm uses feature"}, /*warnings=*/1);
+  EXPECT_FALSE(fs::exists(scores));
+
+  // A broken layout file is named.
+  std::ofstream(model.string() + ".descriptors") << "dimension = 2560\nthis line is not an assignment\n";
+  ExpectRefusedSaying(evaluate + " --descriptors " + same.string(), {"model.svm.descriptors:2"});
+  EXPECT_FALSE(fs::exists(scores));
 }
 
 }  // namespace

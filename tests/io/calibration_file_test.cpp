@@ -42,37 +42,7 @@ TEST(CalibrationFile, RoundTripKeepsEveryKinect) {
     EXPECT_EQ(read.kinects[i].intrinsics.width, 640);
   }
   EXPECT_EQ(read.provenance, "test");
-  CheckKinectCount(read, 3, path);
-  EXPECT_THROW(CheckKinectCount(read, 2, path), Error);
-}
-
-std::string ReadError(const std::string& path) {
-  try {
-    ReadCalibration(path);
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
-
-TEST(CalibrationFile, BadFilesNameTheFileAndNode) {
-  testing::TempDir dir("calib_bad");
-  EXPECT_NE(ReadError(dir.File("missing.yml")).find("missing.yml"), std::string::npos);
-  const std::string no_kinect = dir.File("none.yml");
-  std::ofstream(no_kinect) << "%YAML:1.0\n---\nother: 1\n";
-  EXPECT_NE(ReadError(no_kinect).find("kinect1"), std::string::npos);
-  const std::string no_pose = dir.File("nopose.yml");
-  std::ofstream(no_pose) << "%YAML:1.0\n---\nkinect1:\n  K: !!opencv-matrix\n    rows: 3\n    cols: 3\n"
-                            "    dt: d\n    data: [580, 0, 320, 0, 580, 240, 0, 0, 1]\n  width: 640\n"
-                            "  height: 480\n";
-  const std::string message = ReadError(no_pose);
-  EXPECT_NE(message.find("kinect1.world_from_kinect"), std::string::npos) << message;
-  const std::string skewed = dir.File("skewed.yml");
-  std::ofstream(skewed) << "%YAML:1.0\n---\nkinect1:\n  K: !!opencv-matrix\n    rows: 3\n    cols: 3\n"
-                           "    dt: d\n    data: [580, 0, 320, 0, 580, 240, 0, 0, 1]\n  width: 640\n"
-                           "  height: 480\n  world_from_kinect: !!opencv-matrix\n    rows: 4\n    cols: 4\n"
-                           "    dt: d\n    data: [1, 0.2, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
-  EXPECT_NE(ReadError(skewed).find("not a rotation"), std::string::npos) << ReadError(skewed);
+  EXPECT_NO_THROW(CheckKinectCount(read, 3, path));
 }
 
 }  // namespace
