@@ -24,6 +24,10 @@ if(CYLHON_SANITIZE)
   # Debian's PCL (built without ASan) uses plain malloc/free: blocks then cross the two and ASan reports
   # bad frees inside PCL. ASan's malloc is 16-byte aligned like glibc's, so tell Eigen so.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # Line tables are all a sanitizer report needs (file:line in each frame); full debug info made the
+  # PCL translation units ~20 % slower to build, and CI runs this build after the normal one.
+  string(REPLACE "-g" "-g1" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+  string(REPLACE "-g" "-g1" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
 endif()
 
 # ---- dependencies (Debian 12 packages; see scripts/install_deps.sh) ----
@@ -205,8 +209,12 @@ foreach(test_source ${test_sources})
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
 
-# ---- benchmarks ----
-file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)
+# ---- benchmarks (not in a sanitizer build: timings under ASan mean nothing) ----
+if(CYLHON_SANITIZE)
+  set(bench_sources "")
+else()
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*_bench.cpp)
+endif()
 foreach(bench_source ${bench_sources})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})

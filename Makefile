@@ -29,7 +29,7 @@ build: $(BUILD)/build.ninja
 	ninja -C $(BUILD) -j$(NPROC)
 
 # Under sanitizers, third-party OpenNI leaks and OpenNI 1.5's new/delete mismatches are not ours.
-SANITIZER_ENV := $(if $(SANITIZE),ASAN_OPTIONS=new_delete_type_mismatch=0:alloc_dealloc_mismatch=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp:print_suppressions=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1)
+SANITIZER_ENV := $(if $(SANITIZE),ASAN_OPTIONS=new_delete_type_mismatch=0:alloc_dealloc_mismatch=0$(CI_ASAN_EXTRA) LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp:print_suppressions=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1)
 
 test: deps
 	scripts/fetch_assets.sh || echo "warning: asset fetch failed; the real-mesh tests will skip"
