@@ -1,16 +1,16 @@
-// cylhon info FILE_OR_DIR: what a recording folder or a cylhon .h5 store holds. Reads the whole store
-// through the same readers the stages use, so a bad file is refused here exactly as it would be there.
+// cylhon info FILE_OR_DIR: what a recording folder, a cylhon .h5 store or a single input file (.oni,
+// .pcd, calibration .yml, config .ini, model .svm; info_files.cpp) holds. Reads the whole file through
+// the same readers the stages use, so a bad file is refused here exactly as it would be there.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 
 #include "cli/command.h"
+#include "cli/info_files.h"
 #include "core/error.h"
 #include "io/calibration_file.h"
-#include "io/oni_container.h"
 #include "io/preview.h"
 #include "io/recording.h"
 #include "io/stores.h"
@@ -121,16 +121,6 @@ void InfoDescriptors(const std::string& path) {
   PrintAttributes(set.attributes);
 }
 
-// Parses the container and decodes every depth frame (what ReadOni checks before OpenNI2 plays it).
-void ValidateOni(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open");
-  const uint64_t size = fs::file_size(path);
-  const oni::Container container = oni::ParseContainer(in, size, path);
-  in.clear();
-  oni::ValidateDepthStream(container, in, path);
-}
-
 void InfoRecording(const std::string& dir) {
   const RecordingInfo info = ReadRecordingInfo(dir);
   std::printf("%s: recording, %d Kinects %dx%d @ %d fps, %zu sessions, ONI %s, PCD %s\n", dir.c_str(),
@@ -152,7 +142,7 @@ void InfoRecording(const std::string& dir) {
       if (!fs::exists(oni_path)) {
         if (missing++ < 5) std::printf("  missing %s\n", oni_path.c_str());
       } else {
-        ValidateOni(oni_path);
+        ValidateOniFile(oni_path);
       }
     }
   }
@@ -161,7 +151,7 @@ void InfoRecording(const std::string& dir) {
       if (!fs::exists(CalibrationOniPath(dir, kinect))) {
         if (missing++ < 5) std::printf("  missing %s\n", CalibrationOniPath(dir, kinect).c_str());
       } else {
-        ValidateOni(CalibrationOniPath(dir, kinect));
+        ValidateOniFile(CalibrationOniPath(dir, kinect));
       }
     }
   }
@@ -193,6 +183,7 @@ int RunInfo(const CommandContext& context) {
     }
     return 0;
   }
+  if (InfoSingleFile(path)) return 0;
   const std::string kind = StoreKind(path);
   if (kind == "candidates") {
     InfoCandidates(path);
@@ -208,10 +199,10 @@ int RunInfo(const CommandContext& context) {
 }
 
 const bool kRegistered = RegisterCommand(
-    {"info", "what a recording folder or a cylhon .h5 store holds (refuses bad files)",
+    {"info", "what a recording, .h5 store, .oni, .pcd, .yml, .ini or .svm holds (refuses bad files)",
      "cylhon info FILE_OR_DIR [--preview sheet.png [--session S] [--frame F]]",
      [](po::options_description& options) {
-       options.add_options()("path", po::value<std::string>(), "a recording folder or a .h5 store")(
+       options.add_options()("path", po::value<std::string>(), "a recording folder, a .h5 store, or an .oni, .pcd, calibration .yml, config .ini or model .svm file")(
            "preview", po::value<std::string>(),
            "recording: write a PNG contact sheet (depth + RGB per Kinect, top view of the fused cloud)")(
            "session", po::value<std::string>()->default_value(""), "preview: session (default: the first)")(

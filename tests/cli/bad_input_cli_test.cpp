@@ -257,6 +257,7 @@ TEST_F(BadInputCli, EvaluateRefusesDescriptorsOfAnotherLayoutThanTheModel) {
             0)
       << err;
   ASSERT_TRUE(fs::exists(model.string() + ".descriptors"));
+  EXPECT_EQ(RunStderr("info " + model.string(), &err), 0) << err;  // info reads the model and its layout
 
   const fs::path scores = File("scores_layout.h5");
   const std::string evaluate = "evaluate --model " + model.string() + " --out " + scores.string();
@@ -281,6 +282,47 @@ TEST_F(BadInputCli, EvaluateRefusesDescriptorsOfAnotherLayoutThanTheModel) {
   std::ofstream(model.string() + ".descriptors") << "dimension = 2560\nthis line is not an assignment\n";
   ExpectRefusedSaying(evaluate + " --descriptors " + same.string(), {"model.svm.descriptors:2"});
   EXPECT_FALSE(fs::exists(scores));
+}
+
+TEST_F(BadInputCli, InfoReadsEachSingleInputFileAndRefusesBrokenOnes) {
+  std::string err;
+  // Good files: the recording's own, and a config and a model made here.
+  const fs::path oni = First(recording_, "kinect1.oni");
+  ASSERT_FALSE(oni.empty());
+  const fs::path calibration = recording_ / "calibration_initial.yml";
+  const fs::path config = File("good.ini");
+  std::ofstream(config) << "[descriptor]\nradial_cuts = 4\n";
+  for (const fs::path& good : {oni, calibration, config}) {
+    EXPECT_EQ(RunStderr("info " + good.string(), &err), 0) << good << "\n" << err;
+  }
+  const fs::path pcd = First(recording_, ".pcd");
+  ASSERT_FALSE(pcd.empty()) << "the tiny dataset writes PCD files";
+  EXPECT_EQ(RunStderr("info " + pcd.string(), &err), 0) << pcd << "\n" << err;
+
+  // The same kinds broken.
+  const fs::path cut_oni = File("cut.oni");
+  fs::copy_file(oni, cut_oni, fs::copy_options::overwrite_existing);
+  Truncate(cut_oni, 0.6);
+  ExpectRefused("info " + cut_oni.string(), cut_oni);
+  const fs::path garbage_pcd = File("garbage.pcd");
+  std::ofstream(garbage_pcd) << "# .PCD v0.7\nFIELDS x y z\nSIZE 4 4\nthis is not a cloud\n";
+  ExpectRefused("info " + garbage_pcd.string(), garbage_pcd);
+  const fs::path skewed = File("skewed.yml");
+  std::string yaml = testing::ReadBytes(calibration.string());
+  // kinect1's pose "data: [ r00, r01, ..." with r00 replaced by 2.5: a non-orthonormal rotation.
+  const size_t pose = yaml.find("world_from_kinect");
+  ASSERT_NE(pose, std::string::npos);
+  const size_t first = yaml.find_first_not_of(' ', yaml.find("data: [", pose) + 7);
+  ASSERT_NE(first, std::string::npos);
+  yaml.replace(first, yaml.find(',', first) - first, "2.5");
+  std::ofstream(skewed) << yaml;
+  ExpectRefusedSaying("info " + skewed.string(), {"skewed.yml", "kinect1.world_from_kinect", "not a rotation"});
+  const fs::path typo = File("typo_info.ini");
+  std::ofstream(typo) << "[descriptor]\nradial_cutz = 4\n";
+  ExpectRefusedSaying("info " + typo.string(), {"typo_info.ini:2", "radial_cutz"});
+  const fs::path junk_model = File("junk.svm");
+  std::ofstream(junk_model) << "not a model\n";
+  ExpectRefused("info " + junk_model.string(), junk_model);
 }
 
 }  // namespace
