@@ -209,6 +209,23 @@ foreach(test_source ${test_sources})
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
 
+# ---- fuzz corpus replay: each libFuzzer target (tests/fuzz/*_fuzz.cpp) linked with a plain main that
+# runs its seed corpus once; the fuzzing itself is scripts/fuzz.sh (clang + libFuzzer) ----
+file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/*_fuzz.cpp)
+foreach(fuzz_source ${fuzz_sources})
+  get_filename_component(fuzz_name ${fuzz_source} NAME_WE)
+  string(REGEX REPLACE "_fuzz$" "" fuzz_target ${fuzz_name})
+  set(replay test_fuzz_${fuzz_target}_replay)
+  add_executable(${replay} ${fuzz_source} ${CMAKE_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
+  target_include_directories(${replay} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests/fuzz)
+  target_compile_options(${replay} PRIVATE ${CYLHON_WARNINGS})
+  target_link_libraries(${replay} PRIVATE ${CYLHON_LIBS} cylhon_deps_pcl ${OpenCV_LIBS})
+  add_test(NAME FuzzCorpus.${fuzz_target}
+           COMMAND ${replay} ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/${fuzz_target})
+  set_tests_properties(FuzzCorpus.${fuzz_target} PROPERTIES LABELS "fuzz;unit;badinput"
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
+endforeach()
+
 # ---- benchmarks (not in a sanitizer build: timings under ASan mean nothing) ----
 if(CYLHON_SANITIZE)
   set(bench_sources "")
