@@ -3,6 +3,7 @@
 // library's own exception (std::out_of_range from PCL, std::length_error from OpenCV) escape.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -295,17 +296,27 @@ TEST(FuzzRegressions, Encode16zRoundTripsValuesBelow32768Only) {
 
 // decode_16z fuzz target: OpenNI's XnStreamCompressDepth16Z (which Encode16z copies byte for byte)
 // ends with the pending nibble before the pending zero run, so a stream ending in a run of repeats
-// then one small change (with the change left as an unpaired nibble) decodes wrong: the run takes
-// the last value.
-// Enable when Encode16zTail flushes the zero run before the final nibble (this breaks byte-exactness
-// with OpenNI2's recorder in exactly this case; both decoders read the fixed order correctly).
-TEST(FuzzRegressions, DISABLED_Encode16zIsLosslessForAZeroRunBeforeTheLastValue) {
+// then one small change (the change left as an unpaired nibble) decodes with the run taking the last
+// value. Files written by OpenNI2's own recorder decode the same way, and cylhon writes what a real
+// platform writes, so the quirk is kept; what this test pins down is its bound: only the trailing
+// run changes, each value by at most the nibble range (6), and the first and last values are exact.
+TEST(FuzzRegressions, Encode16zTrailingRunQuirkIsBoundedLikeOpenNis) {
   const std::vector<uint16_t> values = {2815, 2815, 2815, 2815, 2815, 2813};
   const std::vector<uint8_t> code = oni::Encode16z(values.data(), values.size());
   std::vector<uint16_t> back;
   std::string what;
   ASSERT_TRUE(oni::Decode16z(code.data(), code.size(), values.size(), &back, &what)) << what;
-  EXPECT_EQ(back, values);
+  ASSERT_EQ(back.size(), values.size());
+  EXPECT_EQ(back.front(), values.front());
+  EXPECT_EQ(back.back(), values.back());
+  bool any_changed = false;
+  for (size_t i = 0; i < values.size(); ++i) {
+    EXPECT_LE(std::abs(int(back[i]) - int(values[i])), 6) << "value " << i;
+    any_changed |= back[i] != values[i];
+  }
+  // When this fails, Encode16zTail flushes the run first: byte-exactness with OpenNI2's recorder
+  // is then lost in this case; update this comment and the decode_16z fuzz target.
+  EXPECT_TRUE(any_changed) << "the trailing-run quirk is gone";
 }
 
 // config fuzz target: a value starting with '#' or ';' ("key =#x") is kept by FromText (the comment
