@@ -11,16 +11,26 @@ namespace {
 
 cv::Mat ReadMatrix(const cv::FileNode& node, const std::string& where, int rows, int cols) {
   if (node.empty()) throw Error(where + " is missing");
+  // The header is checked before OpenCV reads the node: cv::read allocates rows x cols from whatever
+  // the file says (a mangled "cols:" made it allocate and clear gigabytes: a fuzz finding).
+  if (!node.isMap()) throw Error(where + " is not a matrix (expected !!opencv-matrix: rows, cols, dt, data)");
+  const cv::FileNode rows_node = node["rows"], cols_node = node["cols"], data = node["data"];
+  if (!rows_node.isInt() || !cols_node.isInt()) throw Error(where + ": rows and cols must be integers");
+  const std::string expected = std::to_string(rows) + "x" + std::to_string(cols);
+  if (int(rows_node) != rows || int(cols_node) != cols) {
+    throw Error(where + " must be " + expected + ", got " + std::to_string(int(rows_node)) + "x" +
+                std::to_string(int(cols_node)));
+  }
+  if (!data.isSeq() || data.size() != size_t(rows) * size_t(cols)) {
+    throw Error(where + ".data must hold " + std::to_string(rows * cols) + " numbers for " + expected);
+  }
   cv::Mat matrix;
   try {
     node >> matrix;
   } catch (const cv::Exception&) {
     throw Error(where + " is not a matrix");
   }
-  if (matrix.rows != rows || matrix.cols != cols) {
-    throw Error(where + " must be " + std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
-                std::to_string(matrix.rows) + "x" + std::to_string(matrix.cols));
-  }
+  if (matrix.rows != rows || matrix.cols != cols) throw Error(where + " must be " + expected);
   matrix.convertTo(matrix, CV_64F);
   return matrix;
 }

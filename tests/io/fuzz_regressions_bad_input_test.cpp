@@ -277,6 +277,34 @@ TEST(FuzzRegressions, MangledCalibrationYamlIsRefused) {
   ExpectErrorNaming([&] { ReadCalibration(sequence); }, sequence);
 }
 
+// calibration fuzz target, timeout-50bcd506... (kept in tests/fuzz/corpus/calibration/): a mangled
+// "cols:" line under an opencv-matrix made cv::read allocate and clear a huge matrix (14 s and
+// growing). The header (rows, cols, data length) is now checked before OpenCV reads the node.
+TEST(FuzzRegressions, CalibrationMatrixHeaderIsCheckedBeforeOpenCvAllocates) {
+  testing::TempDir dir("fuzz_calibration_matrix");
+  auto matrix_file = [&](const std::string& name, const std::string& k_header) {
+    const std::string path = dir.File(name);
+    std::ofstream(path) << "%YAML:1.0\n---\nkinect1:\n  K: !!opencv-matrix\n" << k_header
+                        << "    dt: d\n    data: [ 580., 0., 320., 0., 580., 240., 0., 0., 1. ]\n"
+                           "  width: 640\n  height: 480\n";
+    return path;
+  };
+  const std::string mangled = matrix_file("mangled_cols.yml", "    rows: 1\n    cols:t3\n");
+  ExpectErrorNaming([&] { ReadCalibration(mangled); }, mangled);
+  const std::string huge = matrix_file("huge.yml", "    rows: 100000\n    cols: 100000\n");
+  ExpectErrorNaming([&] { ReadCalibration(huge); }, huge);
+  const std::string short_data = dir.File("short_data.yml");
+  std::ofstream(short_data) << "%YAML:1.0\n---\nkinect1:\n  K: !!opencv-matrix\n    rows: 3\n    cols: 3\n"
+                               "    dt: d\n    data: [ 580., 0., 320. ]\n  width: 640\n  height: 480\n";
+  ExpectErrorNaming([&] { ReadCalibration(short_data); }, short_data);
+  try {
+    ReadCalibration(short_data);
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("kinect1.K.data must hold 9 numbers"), std::string::npos)
+        << error.what();
+  }
+}
+
 // decode_16z fuzz target: 16z codes an absolute value as two big-endian bytes and the decoder reads a
 // first byte with the top bit set as a difference (OpenNI's format), so values >= 32768 do not
 // survive Encode16z. Kinect depth stays below 10000 mm and 16zT codes table indices, so our files are
