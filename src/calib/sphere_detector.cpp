@@ -5,93 +5,23 @@
 #include <cmath>
 #include <random>
 
+#include "calib/sphere_fit.h"
+#include "calib/sphere_frame.h"
 #include "core/error.h"
 #include "core/rng.h"
 
 namespace cylhon {
 namespace {
 
-// The frame (or a window of it) sampled every `stride` pixels: points (eq. 3), unit rays and which
-// cells to fit. Cell (x, y) is pixel (x·stride, y·stride).
-struct SampledFrame {
-  int stride = 1;   // pixels per cell along u and v
-  int x_begin = 0;  // the window's first cell along u ...
-  int y_begin = 0;  // ... and along v
-  int width = 0;    // cells along u
-  int height = 0;   // cells along v
-  std::vector<Eigen::Vector3d> points_in_kinect;
-  std::vector<Eigen::Vector3d> unit_rays;
-  std::vector<char> valid;       // a reading within [min_depth_m, max_depth_m]
-  std::vector<char> foreground;  // valid and not the background
-  bool Contains(int x, int y) const {
-    return x >= x_begin && y >= y_begin && x < x_begin + width && y < y_begin + height;
-  }
-  int Index(int x, int y) const { return (y - y_begin) * width + (x - x_begin); }
-};
-
-double NoiseSigma(const SphereDetectorOptions& options, double z_m) {
-  return options.depth_noise_coeff * z_m * z_m;
-}
-
-double InlierThreshold(const SphereDetectorOptions& options, double z_m) {
-  // Capped: a band wider than a quarter radius lets a plane touching the ball pass for a sphere.
-  return std::min(
-      0.25 * options.radius_m,
-      std::max(options.inlier_threshold_m, options.inlier_noise_sigmas * NoiseSigma(options, z_m)));
-}
-
-// The whole frame, or with `centre` only the window of twice its radius around it (what the fits
-// around a known centre visit).
-SampledFrame Sample(const std::vector<uint16_t>& depth_mm, const Intrinsics& intrinsics,
-                    const SphereDetectorOptions& options,
-                    const std::vector<uint16_t>& background_mm, int stride,
-                    const Eigen::Vector3d* centre = nullptr) {
-  SampledFrame frame;
-  frame.stride = stride;
-  int x_end = (intrinsics.width + stride - 1) / stride;
-  int y_end = (intrinsics.height + stride - 1) / stride;
-  if (centre != nullptr && centre->z() > options.radius_m) {
-    const Eigen::Vector2d pixel = intrinsics.Project(*centre);
-    const double half_px =
-        2.0 * options.radius_m * std::max(intrinsics.fx, intrinsics.fy) /
-        std::sqrt(std::max(centre->squaredNorm() - options.radius_m * options.radius_m, 1e-6));
-    frame.x_begin =
-        std::clamp(static_cast<int>(std::floor((pixel.x() - half_px) / stride)), 0, x_end);
-    frame.y_begin =
-        std::clamp(static_cast<int>(std::floor((pixel.y() - half_px) / stride)), 0, y_end);
-    x_end = std::clamp(static_cast<int>(std::ceil((pixel.x() + half_px) / stride)) + 1,
-                       frame.x_begin, x_end);
-    y_end = std::clamp(static_cast<int>(std::ceil((pixel.y() + half_px) / stride)) + 1,
-                       frame.y_begin, y_end);
-  }
-  frame.width = x_end - frame.x_begin;
-  frame.height = y_end - frame.y_begin;
-  const size_t cells = static_cast<size_t>(frame.width) * frame.height;
-  frame.points_in_kinect.resize(cells);
-  frame.unit_rays.resize(cells);
-  frame.valid.assign(cells, 0);
-  frame.foreground.assign(cells, 0);
-  for (int y = frame.y_begin; y < y_end; ++y) {
-    for (int x = frame.x_begin; x < x_end; ++x) {
-      const int u = x * stride, v = y * stride;
-      const size_t pixel = static_cast<size_t>(v) * intrinsics.width + u;
-      const int cell = frame.Index(x, y);
-      frame.unit_rays[cell] = intrinsics.Ray(u, v).normalized();
-      const double z_m = depth_mm[pixel] * 1e-3;
-      if (depth_mm[pixel] == 0 || z_m < options.min_depth_m || z_m > options.max_depth_m) continue;
-      frame.points_in_kinect[cell] = intrinsics.BackProject(u, v, z_m);  // eq. 3
-      frame.valid[cell] = 1;
-      bool is_foreground = true;
-      if (!background_mm.empty() && background_mm[pixel] != 0) {
-        const double background_z_m = background_mm[pixel] * 1e-3;
-        is_foreground = z_m < background_z_m - options.background_margin_m -
-                                  3.0 * NoiseSigma(options, background_z_m);
-      }
-      frame.foreground[cell] = is_foreground ? 1 : 0;
-    }
-  }
-  return frame;
-}
+using sphere::CentreCovariance;
+using sphere::ForWindow;
+using sphere::InlierThreshold;
+using sphere::Linearise;
+using sphere::NoiseSigma;
+using sphere::NormalEquations;
+using sphere::Refine;
+using sphere::Sample;
+using sphere::SampledFrame;
 
 // The centre of the sphere of radius r through three points, on the far side from the camera (the
 // visible cap faces the camera, so the centre lies behind the points); false when none exists.
@@ -135,33 +65,6 @@ struct Evaluation {
   double RmsM() const { return inliers > 0 ? std::sqrt(sum_sq / inliers) : 0.0; }
   int Score() const { return inliers - 2 * inside; }
 };
-
-// Visits the cells in the window around the projection of a ball; f(cell, ray distance from
-// centre).
-template <typename Visit>
-void ForWindow(const SampledFrame& frame, const Intrinsics& intrinsics, int stride,
-               const Eigen::Vector3d& centre, double radius_m, double window_radii, Visit visit) {
-  if (centre.z() <= radius_m) return;
-  const Eigen::Vector2d pixel = intrinsics.Project(centre);
-  const double half_px = window_radii * radius_m * std::max(intrinsics.fx, intrinsics.fy) /
-                         std::sqrt(std::max(centre.squaredNorm() - radius_m * radius_m, 1e-6));
-  const int x0 =
-      std::max(frame.x_begin, static_cast<int>(std::floor((pixel.x() - half_px) / stride)));
-  const int x1 = std::min(frame.x_begin + frame.width - 1,
-                          static_cast<int>(std::ceil((pixel.x() + half_px) / stride)));
-  const int y0 =
-      std::max(frame.y_begin, static_cast<int>(std::floor((pixel.y() - half_px) / stride)));
-  const int y1 = std::min(frame.y_begin + frame.height - 1,
-                          static_cast<int>(std::ceil((pixel.y() + half_px) / stride)));
-  for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      const int cell = frame.Index(x, y);
-      const Eigen::Vector3d& ray = frame.unit_rays[cell];
-      const double ray_distance = (centre - centre.dot(ray) * ray).norm();
-      visit(cell, ray_distance);
-    }
-  }
-}
 
 Evaluation Evaluate(const SampledFrame& frame, const Intrinsics& intrinsics,
                     const SphereDetectorOptions& options, const Eigen::Vector3d& centre,
@@ -218,121 +121,6 @@ std::string Implausible(const Evaluation& evaluation, const SphereDetectorOption
     return "surface residuals " + std::to_string(evaluation.RmsM() * 1e3) + " mm are too large";
   }
   return "";
-}
-
-// The standard deviation of a reading's depth residual z − z_model where its ray meets the ball at
-// p (surface normal n), to first order: the depth noise σ_z(z) itself, plus the lateral noise — the
-// reading belongs to a ray δu, δv pixels off, where the surface lies deeper by
-// (z / f)(n_x δu + n_y δv) / (n · p / z), which grows towards the rim.
-double DepthResidualSigma(const SphereDetectorOptions& options, const Intrinsics& intrinsics,
-                          const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
-  const double z_m = point.z();
-  const double depth_sigma_sq = std::pow(NoiseSigma(options, z_m), 2) +
-                                options.depth_resolution_m * options.depth_resolution_m / 12.0;
-  const double lateral_sigma_m = options.lateral_noise_px * z_m / intrinsics.fx;
-  const double along_ray = normal.dot(point) / z_m;
-  return std::sqrt(depth_sigma_sq + lateral_sigma_m * lateral_sigma_m *
-                                        normal.head<2>().squaredNorm() / (along_ray * along_ray));
-}
-
-// The normal equations of one Gauss-Newton step over the inliers of (centre, radius), residuals d.
-struct NormalEquations {
-  Eigen::Matrix4d information = Eigen::Matrix4d::Zero();  // Σ w J Jᵀ, J = ∂d/∂(c, r)
-  Eigen::Vector4d gradient = Eigen::Vector4d::Zero();     // Σ w J d
-  double chi_sq = 0;                                      // Σ w d²
-  int count = 0;
-};
-
-NormalEquations Linearise(const SampledFrame& frame, const Intrinsics& intrinsics,
-                          const SphereDetectorOptions& options, const Eigen::Vector3d& centre,
-                          double radius_m) {
-  NormalEquations equations;
-  // A pixel's ray at distance ρ from the centre meets the ball at incidence asin(ρ / r). The depth
-  // residual's derivative grows as 1 / cos(incidence): it is not used beyond 85°.
-  const double max_incidence_deg =
-      std::min(options.fit_max_incidence_deg, options.weighted_fit ? 85.0 : 90.0);
-  const double max_ray_distance = radius_m * std::sin(max_incidence_deg * 3.14159265358979 / 180.0);
-  ForWindow(
-      frame, intrinsics, frame.stride, centre, radius_m, 1.2, [&](int cell, double ray_distance) {
-        if (!frame.foreground[cell]) return;
-        if (max_incidence_deg < 90.0 && ray_distance >= max_ray_distance) return;
-        const Eigen::Vector3d& point = frame.points_in_kinect[cell];
-        double residual = 0, weight = 1;
-        Eigen::Vector4d jacobian;
-        if (options.weighted_fit) {
-          // Depth residual: the reading's z against the depth where the pixel's ray meets the
-          // model, z_model = t u_z, t = u·c − √(r² − ρ²) (u the unit ray). It is linear in the
-          // depth noise (the distance ‖p − c‖ − r is not: near the rim, where the ray is almost
-          // tangent, the noise pushes points outwards on average), and its weight 1 / σ² comes from
-          // the model, not from the noisy point, so it cannot follow the noise either.
-          const Eigen::Vector3d& ray = frame.unit_rays[cell];
-          const double along = ray.dot(centre);
-          const double half_chord = std::sqrt(radius_m * radius_m - ray_distance * ray_distance);
-          const Eigen::Vector3d hit = (along - half_chord) * ray;
-          const double model_z = hit.z();
-          residual = point.z() - model_z;
-          if (std::abs(residual) >= InlierThreshold(options, model_z)) return;
-          weight =
-              1.0 /
-              std::pow(DepthResidualSigma(options, intrinsics, hit, (hit - centre) / radius_m), 2);
-          // ∂z_model/∂c = u_z (u + (c − (u·c) u) / √(r² − ρ²)), ∂z_model/∂r = −u_z r / √(r² − ρ²).
-          jacobian << -ray.z() * (ray + (centre - along * ray) / half_chord),
-              ray.z() * radius_m / half_chord;
-        } else {  // the distance to the surface, unweighted
-          const Eigen::Vector3d offset = point - centre;
-          const double length = offset.norm();
-          residual = length - radius_m;
-          if (length < 1e-9 || std::abs(residual) >= InlierThreshold(options, point.z())) return;
-          jacobian << -offset / length, -1.0;
-        }
-        equations.information += weight * jacobian * jacobian.transpose();
-        equations.gradient += weight * jacobian * residual;
-        equations.chi_sq += weight * residual * residual;
-        ++equations.count;
-      });
-  return equations;
-}
-
-// Gauss-Newton over the inliers (r too with refine_radius): with weighted_fit on Σ w (z −
-// z_model)², w = 1 / DepthResidualSigma² (the maximum-likelihood fit under the Kinect's noise),
-// else on Σ (‖p − c‖ − r)².
-void Refine(const SampledFrame& frame, const Intrinsics& intrinsics,
-            const SphereDetectorOptions& options, bool refine_radius, Eigen::Vector3d* centre,
-            double* radius_m) {
-  for (int iteration = 0; iteration < options.refine_iterations; ++iteration) {
-    const NormalEquations equations = Linearise(frame, intrinsics, options, *centre, *radius_m);
-    if (equations.count < 4) return;
-    Eigen::Vector4d step = Eigen::Vector4d::Zero();
-    if (refine_radius) {
-      step = -equations.information.ldlt().solve(equations.gradient);
-    } else {
-      step.head<3>() =
-          -equations.information.topLeftCorner<3, 3>().ldlt().solve(equations.gradient.head<3>());
-    }
-    if (!step.allFinite()) return;
-    *centre += step.head<3>();
-    *radius_m += step(3);
-    if (step.norm() < 1e-9) return;
-  }
-}
-
-// The centre's covariance: the inverse information (with refine_radius, the radius marginalised
-// out) scaled by the residual variance — the fit's reduced χ². With weighted_fit that is ≈ 1 when
-// the noise model holds (it is only allowed to inflate the covariance); unweighted, it is the
-// residuals' own variance σ̂² (all residuals taken as equally noisy).
-Eigen::Matrix3d CentreCovariance(const NormalEquations& equations,
-                                 const SphereDetectorOptions& options, double* reduced_chi_sq) {
-  const bool refine_radius = options.refine_radius;
-  const int dof = equations.count - (refine_radius ? 4 : 3);
-  *reduced_chi_sq = dof > 0 ? equations.chi_sq / dof : 1.0;
-  const double scale = options.weighted_fit ? std::max(1.0, *reduced_chi_sq) : *reduced_chi_sq;
-  Eigen::Matrix3d covariance;
-  if (refine_radius) {
-    covariance = equations.information.inverse().topLeftCorner<3, 3>();
-  } else {
-    covariance = equations.information.topLeftCorner<3, 3>().inverse();
-  }
-  return covariance * scale;
 }
 
 }  // namespace

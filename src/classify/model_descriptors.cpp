@@ -46,13 +46,16 @@ std::string ModelLayoutPath(const std::string& model_path) { return model_path +
 std::string FormatModelLayout(const std::map<std::string, std::string>& layout,
                               const std::string& trained_on, const std::string& provenance) {
   std::string text =
-      "# The descriptor layout this model was trained on (cylhon evaluate refuses descriptors made\n"
-      "# differently). Trained on " + trained_on + "; " + provenance + ".\n";
+      "# The descriptor layout this model was trained on (cylhon evaluate refuses descriptors "
+      "made\n"
+      "# differently). Trained on " +
+      trained_on + "; " + provenance + ".\n";
   for (const auto& [key, value] : layout) text += key + " = " + value + "\n";
   return text;
 }
 
-std::map<std::string, std::string> ParseModelLayout(const std::string& text, const std::string& path) {
+std::map<std::string, std::string> ParseModelLayout(const std::string& text,
+                                                    const std::string& path) {
   std::map<std::string, std::string> layout;
   std::istringstream lines(text);
   std::string line, key, value;
@@ -60,11 +63,13 @@ std::map<std::string, std::string> ParseModelLayout(const std::string& text, con
     const std::string trimmed = Trim(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     if (!SplitAssignment(trimmed, &key, &value)) {
-      throw Error(path + ":" + std::to_string(number) + ": expected 'key = value', got '" + trimmed + "'");
+      throw Error(path + ":" + std::to_string(number) + ": expected 'key = value', got '" +
+                  trimmed + "'");
     }
     layout[key] = value;
   }
-  if (layout.count("dimension") == 0) throw Error(path + ": no 'dimension' line (not a model layout file)");
+  if (layout.count("dimension") == 0)
+    throw Error(path + ": no 'dimension' line (not a model layout file)");
   return layout;
 }
 
@@ -87,8 +92,9 @@ void CheckSameLayout(const std::map<std::string, std::string>& layout,
   for (const std::string& key : order) {
     const std::string ours = value_in(layout, key), theirs = value_in(model_layout, key);
     if (ours != theirs) {
-      throw Error(descriptors_path + ": " + key + " is " + ours + " but the model was trained on " + theirs +
-                  " (" + model_layout_path + "): describe with the model's options or retrain");
+      throw Error(descriptors_path + ": " + key + " is " + ours + " but the model was trained on " +
+                  theirs + " (" + model_layout_path +
+                  "): describe with the model's options or retrain");
     }
   }
 }

@@ -1,8 +1,8 @@
 // What a model was trained on. A libsvm model file holds support vectors, not the descriptor layout
 // that gives each index its meaning: a model trained on 5x4x8 octahedron blocks scores 4x4x8
 // icosahedron descriptors without complaint and the numbers are meaningless. So `cylhon train`
-// writes `<model>.descriptors` beside the model (the libsvm file stays as svm-predict reads it), and
-// `cylhon evaluate` refuses descriptors whose layout differs.
+// writes `<model>.descriptors` beside the model (the libsvm file stays as svm-predict reads it),
+// and `cylhon evaluate` refuses descriptors whose layout differs.
 #pragma once
 
 #include <map>
@@ -28,7 +28,8 @@ std::string FormatModelLayout(const std::map<std::string, std::string>& layout,
 
 /// \brief Parses FormatModelLayout's text; throws cylhon::Error naming `path` and the line when a
 /// line is neither a comment nor "key = value", or when "dimension" is missing.
-std::map<std::string, std::string> ParseModelLayout(const std::string& text, const std::string& path);
+std::map<std::string, std::string> ParseModelLayout(const std::string& text,
+                                                    const std::string& path);
 
 /// \brief Throws cylhon::Error naming `descriptors_path`, the first differing key and both values
 /// when `layout` (of the descriptors to score) differs from `model_layout` (read from

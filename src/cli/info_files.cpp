@@ -29,9 +29,9 @@ void InfoOni(const std::string& path) {
     const bool has_mode = node.MapOutputMode(&width, &height, &fps);
     const char* type = node.node_type == uint32_t(oni::NodeType::kDepth)   ? "depth"
                        : node.node_type == uint32_t(oni::NodeType::kImage) ? "image"
-                                                                            : "other";
-    std::printf("  %-8s %-6s %s, %zu frames", node.name.c_str(), type, oni::CodecName(node.codec).c_str(),
-                node.frames.size());
+                                                                           : "other";
+    std::printf("  %-8s %-6s %s, %zu frames", node.name.c_str(), type,
+                oni::CodecName(node.codec).c_str(), node.frames.size());
     if (has_mode) std::printf(", %dx%d @ %d fps", width, height, fps);
     std::printf(", last timestamp %.3f s\n", double(node.max_timestamp_us) * 1e-6);
   }
@@ -49,8 +49,9 @@ void InfoPcd(const std::string& path) {
     farthest = std::max(farthest, point.z());
   }
   std::printf("%s: organized cloud %dx%d, %zu points with depth (%.1f %%), z %.3f to %.3f m, %s\n",
-              path.c_str(), cloud.width, cloud.height, finite, 100.0 * double(finite) / double(cloud.size()),
-              nearest, farthest, cloud.rgb.empty() ? "no colour" : "RGB");
+              path.c_str(), cloud.width, cloud.height, finite,
+              100.0 * double(finite) / double(cloud.size()), nearest, farthest,
+              cloud.rgb.empty() ? "no colour" : "RGB");
 }
 
 void InfoCalibration(const std::string& path) {
@@ -64,9 +65,10 @@ void InfoCalibration(const std::string& path) {
   for (size_t i = 0; i < calibration.kinects.size(); ++i) {
     const KinectCalibration& kinect = calibration.kinects[i];
     const Eigen::Vector3d& position = kinect.world_from_kinect.translation;
-    std::printf("  kinect%zu  %dx%d  fx %.2f fy %.2f  cx %.2f cy %.2f  at (%.3f, %.3f, %.3f) m\n", i + 1,
-                kinect.intrinsics.width, kinect.intrinsics.height, kinect.intrinsics.fx, kinect.intrinsics.fy,
-                kinect.intrinsics.cx, kinect.intrinsics.cy, position.x(), position.y(), position.z());
+    std::printf("  kinect%zu  %dx%d  fx %.2f fy %.2f  cx %.2f cy %.2f  at (%.3f, %.3f, %.3f) m\n",
+                i + 1, kinect.intrinsics.width, kinect.intrinsics.height, kinect.intrinsics.fx,
+                kinect.intrinsics.fy, kinect.intrinsics.cx, kinect.intrinsics.cy, position.x(),
+                position.y(), position.z());
   }
 }
 

@@ -1,5 +1,6 @@
 // `cylhon info` on a single input file: each is read by the reader the stages use (and a config is
-// validated against every section), so a bad file is refused here exactly as a stage would refuse it.
+// validated against every section), so a bad file is refused here exactly as a stage would refuse
+// it.
 #pragma once
 
 #include <string>

@@ -19,7 +19,8 @@ DescriptorSet Described(const std::string& options_text, int dimension) {
 
 std::string LayoutError(const DescriptorSet& scored, const DescriptorSet& trained) {
   try {
-    CheckSameLayout(DescriptorLayout(scored), DescriptorLayout(trained), "scored.h5", "m.svm.descriptors");
+    CheckSameLayout(DescriptorLayout(scored), DescriptorLayout(trained), "scored.h5",
+                    "m.svm.descriptors");
   } catch (const Error& error) {
     return error.what();
   }
@@ -40,7 +41,8 @@ TEST(ModelDescriptors, LayoutHoldsKindDimensionAndLayoutOptionsOnly) {
 }
 
 TEST(ModelDescriptors, FormattedLayoutParsesBack) {
-  const auto layout = DescriptorLayout(Described("radius_m = 0.5\npolyhedron = icosahedron\n", 2000));
+  const auto layout =
+      DescriptorLayout(Described("radius_m = 0.5\npolyhedron = icosahedron\n", 2000));
   const std::string text = FormatModelLayout(layout, "train.h5", "cylhon train test");
   EXPECT_NE(text.find("train.h5"), std::string::npos);
   EXPECT_EQ(ParseModelLayout(text, "m.svm.descriptors"), layout);
@@ -52,7 +54,8 @@ TEST(ModelDescriptors, ParseRefusesMalformedText) {
     ParseModelLayout("dimension = 8\nnot an assignment\n", "m.svm.descriptors");
     FAIL();
   } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("m.svm.descriptors:2"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("m.svm.descriptors:2"), std::string::npos)
+        << error.what();
   }
 }
 
@@ -63,14 +66,17 @@ TEST(ModelDescriptors, SameLayoutPassesAndADifferentOneNamesTheKey) {
   DescriptorSet more_hypotheses = trained;
   more_hypotheses.attributes["descriptor.hypotheses"] = "8";
   EXPECT_EQ(LayoutError(more_hypotheses, trained), "");
-  const std::string error = LayoutError(Described("radius_m = 0.5\nradial_cuts = 4\n", 1024), trained);
+  const std::string error =
+      LayoutError(Described("radius_m = 0.5\nradial_cuts = 4\n", 1024), trained);
   EXPECT_NE(error.find("scored.h5: descriptor.radial_cuts is 4 but the model was trained on 5"),
             std::string::npos)
       << error;
   EXPECT_NE(error.find("m.svm.descriptors"), std::string::npos) << error;
   // A key only one side has is a difference too.
-  EXPECT_NE(LayoutError(Described("radius_m = 0.5\n", 1280), trained).find("(not set)"), std::string::npos);
-  EXPECT_NE(LayoutError(Described("radius_m = 0.5\nradial_cuts = 5\n", 640), trained).find("dimension is 640"),
+  EXPECT_NE(LayoutError(Described("radius_m = 0.5\n", 1280), trained).find("(not set)"),
+            std::string::npos);
+  EXPECT_NE(LayoutError(Described("radius_m = 0.5\nradial_cuts = 5\n", 640), trained)
+                .find("dimension is 640"),
             std::string::npos);
 }
 

@@ -1,9 +1,8 @@
 // Config bad input (issue 9): unknown keys and sections, wrong types, out-of-range values and
 // syntax errors are refused with the file, line and key.
-#include "core/config.h"
-
 #include <gtest/gtest.h>
 
+#include "core/config.h"
 #include "core/demo_options.h"
 
 namespace cylhon {
@@ -34,7 +33,8 @@ TEST(Config, WrongTypeIsRefusedWithWhatIsAccepted) {
   EXPECT_NE(error.find("[1, 64]"), std::string::npos) << error;
   EXPECT_NE(ValidationError("[demo]\nazimuth_cuts = 8.5\n"), "");
   EXPECT_NE(ValidationError("[demo]\nequal_area = maybe\n"), "");
-  EXPECT_NE(ValidationError("[demo]\nshape = sphere\n").find("one of: cube octahedron"), std::string::npos);
+  EXPECT_NE(ValidationError("[demo]\nshape = sphere\n").find("one of: cube octahedron"),
+            std::string::npos);
 }
 
 TEST(Config, OutOfRangeIsRefused) {

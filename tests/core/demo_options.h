@@ -25,8 +25,8 @@ inline const OptionsBinding<DemoOptions>& Binding() {
         .Int("azimuth_cuts", &DemoOptions::azimuth_cuts, 1, 64, "sectors")
         .Flag("equal_area", &DemoOptions::equal_area, "equal-area rings")
         .Text("name", &DemoOptions::name, "a name")
-        .Choice("shape", &DemoOptions::shape, {{"cube", Shape::kCube}, {"octahedron", Shape::kOctahedron}},
-                "polyhedron");
+        .Choice("shape", &DemoOptions::shape,
+                {{"cube", Shape::kCube}, {"octahedron", Shape::kOctahedron}}, "polyhedron");
     return b;
   }();
   return *binding;

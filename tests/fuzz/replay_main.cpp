@@ -1,8 +1,9 @@
-// Replays a libFuzzer target's corpus without libFuzzer: every file under each argument (a file or a
-// folder, folders in name order) goes once through the target's LLVMFuzzerTestOneInput. CTest runs
-// it over tests/fuzz/corpus/<target>/ in the normal and in the sanitizer build (label `fuzz`), so
-// the seed inputs, and every past finding kept there, are checked on each CI run; the fuzzing itself
-// is scripts/fuzz.sh. A target reports a bug by aborting or trapping, so reaching the end is a pass.
+// Replays a libFuzzer target's corpus without libFuzzer: every file under each argument (a file or
+// a folder, folders in name order) goes once through the target's LLVMFuzzerTestOneInput. CTest
+// runs it over tests/fuzz/corpus/<target>/ in the normal and in the sanitizer build (label `fuzz`),
+// so the seed inputs, and every past finding kept there, are checked on each CI run; the fuzzing
+// itself is scripts/fuzz.sh. A target reports a bug by aborting or trapping, so reaching the end is
+// a pass.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -36,7 +37,8 @@ int main(int argc, char** argv) {
   }
   for (const fs::path& input : inputs) {
     std::ifstream in(input, std::ios::binary);
-    const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                     std::istreambuf_iterator<char>());
     std::printf("replay: %s (%zu bytes)\n", input.filename().c_str(), bytes.size());
     std::fflush(stdout);  // the last name printed is the input that crashed
     LLVMFuzzerTestOneInput(bytes.data(), bytes.size());

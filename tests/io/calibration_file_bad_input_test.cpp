@@ -21,8 +21,9 @@ const char kIntrinsics[] =
 std::string KinectNode(int index, const std::string& pose_data) {
   std::string node = "kinect" + std::to_string(index) + ":\n" + kIntrinsics;
   if (!pose_data.empty()) {
-    node += "  world_from_kinect: !!opencv-matrix\n    rows: 4\n    cols: 4\n    dt: d\n    data: [" +
-            pose_data + "]\n";
+    node +=
+        "  world_from_kinect: !!opencv-matrix\n    rows: 4\n    cols: 4\n    dt: d\n    data: [" +
+        pose_data + "]\n";
   }
   return node;
 }
@@ -44,9 +45,11 @@ std::string ReadError(const std::string& path) {
   return "";
 }
 
-TEST(CalibrationFileBadInput, WellFormedFileIsAccepted) {  // the helpers themselves make valid files
+TEST(CalibrationFileBadInput,
+     WellFormedFileIsAccepted) {  // the helpers themselves make valid files
   testing::TempDir dir("calib_bad_good");
-  const std::string path = WriteYaml(dir, "good.yml", KinectNode(1, kIdentity) + KinectNode(2, kIdentity));
+  const std::string path =
+      WriteYaml(dir, "good.yml", KinectNode(1, kIdentity) + KinectNode(2, kIdentity));
   EXPECT_EQ(ReadError(path), "");
   EXPECT_EQ(ReadCalibration(path).kinects.size(), 2u);
 }
@@ -66,13 +69,15 @@ TEST(CalibrationFileBadInput, NoKinectNodeIsNamed) {
 TEST(CalibrationFileBadInput, MissingPoseNamesTheNode) {
   testing::TempDir dir("calib_bad_nopose");
   const std::string message = ReadError(WriteYaml(dir, "nopose.yml", KinectNode(1, "")));
-  EXPECT_NE(message.find("nopose.yml: kinect1.world_from_kinect is missing"), std::string::npos) << message;
+  EXPECT_NE(message.find("nopose.yml: kinect1.world_from_kinect is missing"), std::string::npos)
+      << message;
 }
 
 TEST(CalibrationFileBadInput, WrongMatrixShapeNamesTheNode) {
   testing::TempDir dir("calib_bad_shape");
   const std::string body =
-      "kinect1:\n  K: !!opencv-matrix\n    rows: 2\n    cols: 2\n    dt: d\n    data: [580, 0, 0, 580]\n"
+      "kinect1:\n  K: !!opencv-matrix\n    rows: 2\n    cols: 2\n    dt: d\n    data: [580, 0, 0, "
+      "580]\n"
       "  width: 640\n  height: 480\n";
   const std::string message = ReadError(WriteYaml(dir, "shape.yml", body));
   EXPECT_NE(message.find("kinect1.K must be 3x3, got 2x2"), std::string::npos) << message;
@@ -88,20 +93,23 @@ TEST(CalibrationFileBadInput, NonOrthonormalRotationIsRefused) {
   EXPECT_NE(message.find("not a rotation"), std::string::npos) << message;
   // A reflection (det -1) is orthonormal but not a rotation either.
   const std::string mirrored = "-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1";
-  EXPECT_NE(ReadError(WriteYaml(dir, "mirrored.yml", KinectNode(1, mirrored))).find("not a rotation"),
-            std::string::npos);
+  EXPECT_NE(
+      ReadError(WriteYaml(dir, "mirrored.yml", KinectNode(1, mirrored))).find("not a rotation"),
+      std::string::npos);
 }
 
 TEST(CalibrationFileBadInput, KinectCountMismatchNamesTheFile) {
   testing::TempDir dir("calib_bad_count");
-  const std::string path = WriteYaml(dir, "two.yml", KinectNode(1, kIdentity) + KinectNode(2, kIdentity));
+  const std::string path =
+      WriteYaml(dir, "two.yml", KinectNode(1, kIdentity) + KinectNode(2, kIdentity));
   const Calibration calibration = ReadCalibration(path);
   try {
     CheckKinectCount(calibration, 3, path);
     FAIL() << "a 2-Kinect calibration was accepted for a 3-Kinect recording";
   } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("two.yml: calibration has 2 Kinects, the recording has 3"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(error.what()).find("two.yml: calibration has 2 Kinects, the recording has 3"),
+        std::string::npos)
         << error.what();
   }
 }
