@@ -321,16 +321,8 @@ CalibrationResult Calibrate(const std::vector<KinectTargetFrames>& frames_per_ki
   if (options.stage_b) {
     std::vector<Intrinsics> intrinsics;
     for (const auto& kinect : initial.kinects) intrinsics.push_back(kinect.intrinsics);
-    const StageBReport stage_b =
+    report.stage_b =
         RefineOnScene(scene, intrinsics, options, sphere_terms, &centres_in_world, &refined_poses);
-    report.stage_b = true;
-    report.stage_b_captures = stage_b.captures;
-    report.stage_b_planes = stage_b.planes;
-    report.stage_b_rounds = stage_b.rounds;
-    report.stage_b_matches = stage_b.matches;
-    report.stage_b_rms_before_mm = stage_b.rms_before_mm;
-    report.stage_b_rms_after_mm = stage_b.rms_after_mm;
-    report.stage_b_solver_summary = stage_b.solver_summary;
     for (size_t k = 0; k < kinects; ++k)
       result.calibration.kinects[k].world_from_kinect = refined_poses[k];
   }
@@ -346,9 +338,9 @@ CalibrationResult Calibrate(const std::vector<KinectTargetFrames>& frames_per_ki
              << options.huber_scale_sigmas << " sigmas; gauge: " << report.gauge << "; centre rms "
              << report.rms_before_mm << " -> " << report.rms_after_mm << " mm";
   if (report.stage_b) {
-    provenance << "; stage B: " << report.stage_b_matches << " point-to-plane matches over "
-               << report.stage_b_captures << " captures, rms " << report.stage_b_rms_before_mm
-               << " -> " << report.stage_b_rms_after_mm << " mm";
+    provenance << "; stage B: " << report.stage_b->matches << " point-to-plane matches over "
+               << report.stage_b->captures << " captures, rms " << report.stage_b->rms_before_mm
+               << " -> " << report.stage_b->rms_after_mm << " mm";
   }
   provenance << "; from initial: " << initial.provenance;
   result.calibration.provenance = provenance.str();

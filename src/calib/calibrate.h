@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,17 @@ struct KinectCalibrationReport {
   PoseDifference stage_a_error_vs_truth;  // ... after stage A alone (when stage B ran)
 };
 
+/// \brief What stage B did.
+struct StageBReport {
+  int captures = 0;  // scene captures used
+  int planes = 0;    // local planes over all captures and Kinects
+  int rounds = 0;    // outer (re-matching) rounds run
+  int matches = 0;   // matches in the last round
+  double rms_before_mm = 0;    // point-to-plane rms of the first round's matches, stage A's poses
+  double rms_after_mm = 0;     // ... of the last round's matches, the refined poses
+  std::string solver_summary;  // Ceres' report of the last round
+};
+
 /// \brief What the calibration did.
 struct CalibrationReport {
   int positions = 0;           // frames per Kinect
@@ -114,14 +126,7 @@ struct CalibrationReport {
   double rms_after_mm = 0;
   std::vector<KinectCalibrationReport> kinects;
   std::string solver_summary;  // Ceres' one-line report (stage A)
-  bool stage_b = false;        // stage B ran
-  int stage_b_captures = 0;
-  int stage_b_planes = 0;  // local planes over all captures and Kinects
-  int stage_b_rounds = 0;
-  int stage_b_matches = 0;           // in the last round
-  double stage_b_rms_before_mm = 0;  // point-to-plane rms with stage A's poses
-  double stage_b_rms_after_mm = 0;
-  std::string stage_b_solver_summary;
+  std::optional<StageBReport> stage_b;  // when stage B ran
   /// \brief Human-readable lines (stdout / log).
   std::string ToText() const;
 };

@@ -66,8 +66,8 @@ const OptionsBinding<CalibrateOptions>& CalibrateOptionsBinding() {
              "the sphere's least squares uses every n-th pixel")
         .Flag("weighted_fit", &O::weighted_fit,
               "fit the sphere to the depth readings along their rays, each weighted by the "
-              "Kinect's depth "
-              "and lateral noise (maximum likelihood; else unweighted point-to-sphere distances)")
+              "Kinect's depth and lateral noise (maximum likelihood; else unweighted "
+              "point-to-sphere distances)")
         .Real("fit_max_incidence_deg", &O::fit_max_incidence_deg, 10, 90,
               "the sphere's least squares leaves out pixels whose ray meets it steeper (deg)")
         .Real("lateral_noise_px", &O::lateral_noise_px, 0, 5,
@@ -89,8 +89,8 @@ const OptionsBinding<CalibrateOptions>& CalibrateOptionsBinding() {
               "floor normal within this of Kinect 1's initial up (deg)")
         .Flag("stage_b", &O::stage_b,
               "after stage A, point-to-plane refinement between overlapping views of the scene "
-              "(off by "
-              "default: it does not improve the simulated train recording's error vs ground truth)")
+              "(off by default: it does not improve the simulated train recording's error vs "
+              "ground truth)")
         .Int("stage_b_captures", &O::stage_b_captures, 1, 1000,
              "stage B uses the first frame of this many sessions")
         .Int("stage_b_rounds", &O::stage_b_rounds, 1, 100,

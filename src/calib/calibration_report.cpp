@@ -53,10 +53,10 @@ std::string CalibrationReport::ToText() const {
        << " mm after\n";
   text << "solver: " << solver_summary << "\n";
   if (stage_b) {
-    text << "stage B: " << stage_b_captures << " captures, " << stage_b_planes << " local planes, "
-         << stage_b_matches << " matches after " << stage_b_rounds << " rounds, point-to-plane rms "
-         << stage_b_rms_before_mm << " mm before, " << stage_b_rms_after_mm << " mm after\n";
-    text << "stage B solver: " << stage_b_solver_summary << "\n";
+    text << "stage B: " << stage_b->captures << " captures, " << stage_b->planes << " local planes, "
+         << stage_b->matches << " matches after " << stage_b->rounds << " rounds, point-to-plane rms "
+         << stage_b->rms_before_mm << " mm before, " << stage_b->rms_after_mm << " mm after\n";
+    text << "stage B solver: " << stage_b->solver_summary << "\n";
   }
   for (size_t k = 0; k < kinects.size(); ++k) {
     const KinectCalibrationReport& kinect = kinects[k];

@@ -31,18 +31,6 @@
 
 namespace cylhon {
 
-/// \brief What stage B did.
-struct StageBReport {
-  int captures = 0;  // scene captures used
-  int planes = 0;    // local planes over all captures and Kinects
-  int rounds = 0;    // outer (re-matching) rounds run
-  int matches = 0;   // matches in the last round
-  double rms_before_mm =
-      0;                    // point-to-plane distance of the first round's matches, stage A's poses
-  double rms_after_mm = 0;  // ... of the last round's matches, the refined poses
-  std::string solver_summary;  // Ceres' report of the last round
-};
-
 /// \brief Refines `world_from_kinect` (stage A's result; Kinect 1 stays) and the positions' world
 /// centres on the scene plus stage A's terms. Throws cylhon::Error naming a capture's source when
 /// the scene gives no match at all, or when a capture's Kinect count or frame size is wrong; and

@@ -111,8 +111,8 @@ TEST(Calibrate, StageBRunsOnTheSceneAndKeepsNoiseFreeTargets) {
   options.lateral_noise_px = 0;  // noise-free frames
   const CalibrationResult result =
       Calibrate(scenario.frames, scenario.initial, options, 7, {capture});
-  EXPECT_TRUE(result.report.stage_b);
-  EXPECT_GT(result.report.stage_b_matches, 500);
+  ASSERT_TRUE(result.report.stage_b.has_value());
+  EXPECT_GT(result.report.stage_b->matches, 500);
   const auto errors = GaugeFreeErrors(result.calibration, scenario.rig.truth);
   EXPECT_LT(WorstRotationDeg(errors), 0.01) << result.report.ToText();
   EXPECT_LT(WorstTranslationMm(errors), 0.1) << result.report.ToText();
