@@ -74,8 +74,25 @@ add_custom_target(cylhon_git_commit
   COMMENT "git commit -> version.cpp")
 
 set(CYLHON_WARNINGS -Wall -Wextra)
-# Where the read-only reference data lives (tests skip with a message when it is absent).
-get_filename_component(CYLHON_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+# The reference data vendored in data/ (each folder with its licence and PROVENANCE.md): read in
+# place from the source tree, except data/oni/oni_reference.tar.xz, unpacked into the build tree
+# (CYLHON_BUILD_DATA_DIR) at configure time whenever the archive changes.
+set(CYLHON_DATA_DIR ${CMAKE_SOURCE_DIR}/data)
+set(CYLHON_BUILD_DATA_DIR ${CMAKE_BINARY_DIR}/data)
+set(cylhon_oni_archive ${CYLHON_DATA_DIR}/oni/oni_reference.tar.xz)
+set(cylhon_oni_dir ${CYLHON_BUILD_DATA_DIR}/oni)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cylhon_oni_archive})
+file(SHA256 ${cylhon_oni_archive} cylhon_oni_sha)
+set(cylhon_oni_old "")
+if(EXISTS ${cylhon_oni_dir}/.sha256)
+  file(READ ${cylhon_oni_dir}/.sha256 cylhon_oni_old)
+endif()
+if(NOT cylhon_oni_old STREQUAL cylhon_oni_sha)
+  message(STATUS "Unpacking data/oni/oni_reference.tar.xz into ${cylhon_oni_dir}")
+  file(REMOVE_RECURSE ${cylhon_oni_dir})
+  file(ARCHIVE_EXTRACT INPUT ${cylhon_oni_archive} DESTINATION ${cylhon_oni_dir})
+  file(WRITE ${cylhon_oni_dir}/.sha256 ${cylhon_oni_sha})
+endif()
 
 # One static library per stage folder under src/ (every .cpp in it).
 function(cylhon_stage name)
@@ -83,7 +100,7 @@ function(cylhon_stage name)
   add_library(cylhon_${name} STATIC ${sources})
   target_include_directories(cylhon_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
   target_compile_options(cylhon_${name} PRIVATE ${CYLHON_WARNINGS})
-  target_compile_definitions(cylhon_${name} PRIVATE CYLHON_SHARED_DIR="${CYLHON_SHARED_DIR}"
+  target_compile_definitions(cylhon_${name} PRIVATE CYLHON_DATA_DIR="${CYLHON_DATA_DIR}"
                              CYLHON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
@@ -170,8 +187,9 @@ foreach(test_source ${test_sources})
                              ${CMAKE_SOURCE_DIR}/tests)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
   target_compile_options(${target} PRIVATE ${CYLHON_WARNINGS})
-  target_compile_definitions(${target} PRIVATE CYLHON_SHARED_DIR="${CYLHON_SHARED_DIR}"
-      CYLHON_BINARY="$<TARGET_FILE:cylhon>" CYLHON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(${target} PRIVATE CYLHON_DATA_DIR="${CYLHON_DATA_DIR}"
+      CYLHON_BUILD_DATA_DIR="${CYLHON_BUILD_DATA_DIR}" CYLHON_BINARY="$<TARGET_FILE:cylhon>"
+      CYLHON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # A stage's tests link that stage (and what it links), so one stage's work in progress does not
   # break another's tests; tests/cli and tests/integration link everything and need the binary.
   if(TARGET cylhon_${test_folder} AND NOT test_folder STREQUAL "integration")
@@ -237,7 +255,7 @@ foreach(bench_source ${bench_sources})
   add_executable(${bench_name} ${bench_source})
   target_include_directories(${bench_name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
   target_compile_options(${bench_name} PRIVATE ${CYLHON_WARNINGS})
-  target_compile_definitions(${bench_name} PRIVATE CYLHON_SHARED_DIR="${CYLHON_SHARED_DIR}")
+  target_compile_definitions(${bench_name} PRIVATE CYLHON_DATA_DIR="${CYLHON_DATA_DIR}")
   string(REGEX REPLACE "_bench$" "" bench_stage ${bench_name})
   if(TARGET cylhon_${bench_stage})
     set(bench_libs cylhon_${bench_stage})

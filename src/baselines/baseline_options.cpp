@@ -1,14 +1,11 @@
 #include "baselines/baseline_options.h"
 
-#ifndef CYLHON_SHARED_DIR
-#define CYLHON_SHARED_DIR "../shared"
-#endif
+#include "baselines/pcl_people.h"
 
 namespace cylhon {
 std::string PclSvmPath(const BaselineOptions& options) {
   if (!options.pcl_svm_path.empty()) return options.pcl_svm_path;
-  return std::string(CYLHON_SHARED_DIR) +
-         "/data/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  return DefaultPclSvmPath();
 }
 
 const OptionsBinding<BaselineOptions>& BaselineOptionsBinding() {
@@ -22,7 +19,7 @@ const OptionsBinding<BaselineOptions>& BaselineOptionsBinding() {
         .Int("threshold_max_frames", &O::threshold_max_frames, 1, 1000000,
              "frames of it used at most")
         .Text("pcl_svm_path", &O::pcl_svm_path,
-              "PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml (empty: ../shared/data/pcl/)")
+              "PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml (empty: the copy in data/pcl/)")
         .Int("min_visible_points", &O::min_visible_points, 1, 1000000,
              "HOG: points a Kinect must have seen of a candidate to score it")
         .Real("match_distance_m", &O::match_distance_m, 0.01, 5.0,

@@ -15,6 +15,10 @@
 
 #include "core/error.h"
 
+#ifndef CYLHON_DATA_DIR
+#define CYLHON_DATA_DIR "data"  // the build defines the absolute path of the source tree's data/
+#endif
+
 namespace cylhon {
 namespace {
 
@@ -113,6 +117,10 @@ struct PclPeopleDetector::Impl {
   PclPeopleOptions options;
   mutable pcl::people::PersonClassifier<pcl::RGB> classifier;  // the loaded SVM
 };
+
+std::string DefaultPclSvmPath() {
+  return std::string(CYLHON_DATA_DIR) + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+}
 
 Eigen::Vector4d GroundPlaneInKinect(const Rigid3& world_from_kinect) {
   // world z = e_z · (R x + t) = (Rᵀ e_z) · x + t_z; PCL's sign: normal towards the floor.

@@ -23,10 +23,13 @@
 
 namespace cylhon {
 
+/// \brief PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml as vendored in the source tree
+/// (data/pcl/, see its PROVENANCE.md): an absolute path fixed at build time.
+std::string DefaultPclSvmPath();
+
 /// \brief PCL GroundBasedPeopleDetectionApp's settings (defaults: PCL's and its unit test's).
 struct PclPeopleOptions {
-  std::string svm_path =
-      "../shared/data/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";  // PCL's SVM
+  std::string svm_path = DefaultPclSvmPath();  // PCL's SVM
   double voxel_size_m = 0.06;  // voxel grid before clustering (PCL default)
   double min_height_m = 1.3;   // person height limits (PCL test: 1.3 .. 2.3)
   double max_height_m = 2.3;

@@ -1,6 +1,6 @@
 // ONI recordings (OpenNI container): our own writer (OpenNI 1.5's mock-node recorder does not work on
 // Debian 12) and a reader through OpenNI2's file driver (sequential: PlaybackControl::seek crashes in
-// Debian's build). Facts: ../shared/notes/ONI-FORMAT.md.
+// Debian's build). Facts: docs/ONI-FORMAT.md.
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,6 @@
 // The ONI container (OpenNI "NI10" files) and its depth codecs, in plain C++ with no OpenNI types:
 // used by WriteOni, by ReadOni to validate a file before OpenNI2 sees it, and by fuzz targets.
-// Layout facts: ../shared/notes/ONI-FORMAT.md (OpenNI2 Source/Core/OniRecorder.cpp,
-// Drivers/OniFile/).
+// Layout facts: docs/ONI-FORMAT.md (OpenNI2 Source/Core/OniRecorder.cpp, Drivers/OniFile/).
 #pragma once
 
 #include <cstdint>

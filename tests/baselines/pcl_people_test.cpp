@@ -1,4 +1,4 @@
-// The PCL people baseline on a real Kinect frame (PCL's own test data, ../shared/data/pcl): PCL's
+// The PCL people baseline on a real Kinect frame (PCL's own test data, data/pcl/PROVENANCE.md): PCL's
 // unit test expects the 5 people of five_people.pcd with confidence above −1.5. Also reports the
 // OpenCV HOG score of each person's crop (HOG-SC's scorer on real data).
 #include "baselines/pcl_people.h"
@@ -15,7 +15,7 @@
 namespace cylhon {
 namespace {
 
-const std::string kShared = CYLHON_SHARED_DIR;
+const std::string kPclData = std::string(CYLHON_DATA_DIR) + "/pcl";
 
 TEST(PclPeople, GroundPlaneOfALevelCameraIsItsHeightBelow) {
   // Camera 1.5 m above the floor looking along world +y (x right, y down = −z, z forward = +y).
@@ -33,12 +33,10 @@ TEST(PclPeople, GroundPlaneOfALevelCameraIsItsHeightBelow) {
 }
 
 TEST(PclPeople, FindsTheFivePeopleOfPclsTestFrame) {
-  const std::string pcd = kShared + "/data/pcl/five_people.pcd";
-  const std::string svm = kShared + "/data/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
-  if (!std::filesystem::is_regular_file(pcd) || !std::filesystem::is_regular_file(svm)) {
-    GTEST_SKIP() << "reference data absent: " << pcd << " / " << svm
-                 << " (../shared/data/pcl holds PCL's five_people.pcd and its people SVM)";
-  }
+  const std::string pcd = kPclData + "/five_people.pcd";
+  const std::string svm = kPclData + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  ASSERT_TRUE(std::filesystem::is_regular_file(pcd)) << pcd << " (vendored in the repository)";
+  ASSERT_TRUE(std::filesystem::is_regular_file(svm)) << svm << " (vendored in the repository)";
   const OrganizedCloud cloud = ReadOrganizedPcd(pcd);
   ASSERT_EQ(cloud.width, 640);
   ASSERT_EQ(cloud.height, 480);
@@ -51,7 +49,7 @@ TEST(PclPeople, FindsTheFivePeopleOfPclsTestFrame) {
   options.svm_path = svm;
   const PclPeopleDetector detector(options);
   const Eigen::Vector4d ground(-0.0103586, 0.997011, 0.0765573,
-                               -1.26614);  // ../shared/data/README.md
+                               -1.26614);  // data/pcl/PROVENANCE.md
   const auto detections = detector.Detect(cloud, intrinsics, ground);
 
   RgbImage image{cloud.width, cloud.height, cloud.rgb};
@@ -80,6 +78,11 @@ TEST(PclPeople, FindsTheFivePeopleOfPclsTestFrame) {
     confident += detection.confidence > -1.5;
   }
   EXPECT_EQ(confident, 5) << detections.size() << " clusters";
+}
+
+TEST(PclPeople, DefaultSvmIsTheVendoredCopy) {
+  EXPECT_EQ(PclPeopleOptions().svm_path, kPclData + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
+  EXPECT_TRUE(std::filesystem::is_regular_file(DefaultPclSvmPath())) << DefaultPclSvmPath();
 }
 
 TEST(PclPeople, MissingSvmIsAUserError) {

@@ -1,11 +1,10 @@
 // The reconstruction on a real Kinect v1 frame: PCL's five_people.pcd (one view, five people seen from
-// behind in a corridor; ../shared/data/README.md). Only one Kinect, so the floor is estimated.
+// behind in a corridor; data/pcl/PROVENANCE.md). Only one Kinect, so the floor is estimated.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 
 #include "core/log.h"
 
@@ -15,9 +14,9 @@
 namespace cylhon {
 namespace {
 
-const std::string kPcd = std::string(CYLHON_SHARED_DIR) + "/data/pcl/five_people.pcd";
+const std::string kPcd = std::string(CYLHON_DATA_DIR) + "/pcl/five_people.pcd";
 
-// The README's ground plane in the camera frame (a x + b y + c z + d = 0).
+// The ground plane given in data/pcl/PROVENANCE.md, in the camera frame (a x + b y + c z + d = 0).
 const Eigen::Vector4d kGroundInCamera(-0.0103586, 0.997011, 0.0765573, -1.26614);
 
 Calibration OneKinect() {
@@ -69,9 +68,8 @@ int PersonSized(const std::vector<FrameCandidate>& candidates, bool print, doubl
   return person_sized;
 }
 
-OrganizedView LoadOrSkip() {
-  if (!std::filesystem::is_regular_file(kPcd)) return OrganizedView();
-  OrganizedView view = ReadPcdView(kPcd);
+OrganizedView Load() {
+  OrganizedView view = ReadPcdView(kPcd);  // vendored in the repository; throws if missing
   for (auto& point : view.points_in_camera) {
     if (!(point.z() >= 0.4 && point.z() <= 6.0)) point.setConstant(NAN);
   }
@@ -79,15 +77,15 @@ OrganizedView LoadOrSkip() {
 }
 
 TEST(FivePeople, FloorEstimateAgreesWithTheGivenGroundPlane) {
-  const OrganizedView view = LoadOrSkip();
-  if (view.width == 0) GTEST_SKIP() << kPcd << " is absent";
+  const OrganizedView view = Load();
+  ASSERT_GT(view.width, 0) << kPcd;
   std::vector<Eigen::Vector3f> points;
   for (const auto& point : Subsample(view, 2).points_in_camera) {
     if (std::isfinite(point.z())) points.push_back(point);
   }
   const Rigid3 aligned_from_camera = EstimateFloorAlignment(
       points, Eigen::Vector3d(0, -1, 0), Eigen::Vector3d::Zero(), RealFrameOptions());
-  // The estimated up (z of the aligned frame) in the camera frame vs the README's plane normal,
+  // The estimated up (z of the aligned frame) in the camera frame vs the given plane normal,
   // oriented towards the camera (which is above the floor).
   const Eigen::Vector3d up_in_camera = aligned_from_camera.Inverse().RotationMatrix().col(2);
   Eigen::Vector3d given_normal = kGroundInCamera.head<3>().normalized();
@@ -105,8 +103,8 @@ TEST(FivePeople, FloorEstimateAgreesWithTheGivenGroundPlane) {
 }
 
 TEST(FivePeople, PeopleComeOutAsTheirOwnCandidates) {
-  const OrganizedView view = LoadOrSkip();
-  if (view.width == 0) GTEST_SKIP() << kPcd << " is absent";
+  const OrganizedView view = Load();
+  ASSERT_GT(view.width, 0) << kPcd;
   FrameReport report;
   if (std::getenv("CYLHON_DEBUG")) spdlog::set_level(spdlog::level::debug);
   const auto candidates = ReconstructFrame({view}, OneKinect(), RealFrameOptions(), &report);

@@ -10,7 +10,7 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,24 +26,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kOniDir = std::string(CYLHON_SHARED_DIR) + "/data/oni";
+// data/oni/oni_reference.tar.xz (see its PROVENANCE.md), unpacked into the build tree by CMake.
+const std::string kOniDir = std::string(CYLHON_BUILD_DATA_DIR) + "/oni";
 const std::string kReferenceOni = kOniDir + "/openni2_recorder_depth_16zT_5frames.oni";
-const std::string kReferenceRaw = kOniDir + "/depth_frames_640x480x5_uint16le.raw.gz";
+const std::string kReferenceRaw = kOniDir + "/depth_frames_640x480x5_uint16le.raw";
 
 std::string TempDir() { return testing::ProgramTempDir("oni_test"); }
 
 using testing::ReadBytes;
 
-/// The reference raw frames (gzip), via gzip -dc.
+/// The reference raw frames (little-endian uint16, as this host).
 std::vector<uint16_t> ReadReferenceRaw() {
-  std::vector<uint16_t> values;
-  FILE* pipe = ::popen(("gzip -dc '" + kReferenceRaw + "'").c_str(), "r");
-  if (pipe == nullptr) return values;
-  uint16_t buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 2, 4096, pipe)) > 0)
-    values.insert(values.end(), buffer, buffer + n);
-  ::pclose(pipe);
+  const std::string bytes = ReadBytes(kReferenceRaw);
+  std::vector<uint16_t> values(bytes.size() / 2);
+  std::memcpy(values.data(), bytes.data(), values.size() * 2);
   return values;
 }
 
@@ -112,7 +108,7 @@ TEST(Oni16z, RoundTripsRandomArrays) {
 }
 
 TEST(Oni16z, EncoderMatchesOpenNI2RecorderPayloads) {
-  if (!fs::exists(kReferenceOni)) GTEST_SKIP() << "reference data absent: " << kReferenceOni;
+  ASSERT_TRUE(fs::is_regular_file(kReferenceOni)) << kReferenceOni << " (re-run cmake to unpack)";
   const std::vector<uint16_t> raw = ReadReferenceRaw();
   ASSERT_EQ(raw.size(), size_t(640 * 480 * 5));
   const std::string bytes = ReadBytes(kReferenceOni);
@@ -130,7 +126,7 @@ TEST(Oni16z, EncoderMatchesOpenNI2RecorderPayloads) {
 }
 
 TEST(OniRead, ReadsOpenNI2RecorderFileIdenticalToRawFrames) {
-  if (!fs::exists(kReferenceOni)) GTEST_SKIP() << "reference data absent: " << kReferenceOni;
+  ASSERT_TRUE(fs::is_regular_file(kReferenceOni)) << kReferenceOni << " (re-run cmake to unpack)";
   const std::vector<uint16_t> raw = ReadReferenceRaw();
   ASSERT_EQ(raw.size(), size_t(640 * 480 * 5));
   OniStreamInfo info;

@@ -110,8 +110,8 @@ TEST(Pcd, DeterministicBytesAndAtomic) {
 }
 
 TEST(Pcd, ReadsRealKinectFrameFivePeople) {
-  const std::string path = std::string(CYLHON_SHARED_DIR) + "/data/pcl/five_people.pcd";
-  if (!fs::exists(path)) GTEST_SKIP() << "reference data absent: " << path;
+  const std::string path = std::string(CYLHON_DATA_DIR) + "/pcl/five_people.pcd";
+  ASSERT_TRUE(fs::is_regular_file(path)) << path << " (vendored in the repository)";
   const OrganizedCloud cloud = ReadOrganizedPcd(path);
   EXPECT_EQ(cloud.width, 640);
   EXPECT_EQ(cloud.height, 480);

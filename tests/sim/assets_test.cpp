@@ -302,9 +302,10 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return fields;
 }
 
-/// Rows of a CSV of ../shared/data/sh3d as column -> value maps (empty when the file is absent).
-std::vector<std::map<std::string, std::string>> ReadSharedCsv(const std::string& name) {
-  std::ifstream in(std::string(CYLHON_SHARED_DIR) + "/data/sh3d/" + name);
+/// Rows of a CSV of data/sh3d (see its PROVENANCE.md) as column -> value maps (empty when the file
+/// is absent).
+std::vector<std::map<std::string, std::string>> ReadReferenceCsv(const std::string& name) {
+  std::ifstream in(std::string(CYLHON_DATA_DIR) + "/sh3d/" + name);
   std::vector<std::map<std::string, std::string>> rows;
   std::string line;
   if (!std::getline(in, line)) return rows;
@@ -341,8 +342,8 @@ Band BandOf(const Mesh& mesh, float low_z, float height, float from, float to) {
 
 TEST_F(RealCatalog, PeopleMatchTheReferenceList) {
   const std::vector<const AssetEntry*> people = catalog_->Select("human", "", true);
-  const auto reference = ReadSharedCsv("people.csv");
-  if (reference.empty()) GTEST_SKIP() << CYLHON_SHARED_DIR << "/data/sh3d/people.csv absent";
+  const auto reference = ReadReferenceCsv("people.csv");
+  ASSERT_FALSE(reference.empty()) << CYLHON_DATA_DIR << "/sh3d/people.csv absent or empty";
   ASSERT_EQ(people.size(), reference.size());
   // Pose counts: people.csv poses start with standing / sitting / lying ("standing, holding" =
   // holding).
@@ -374,8 +375,8 @@ TEST_F(RealCatalog, PeopleMatchTheReferenceList) {
 }
 
 TEST_F(RealCatalog, ObjectsAndIdsMatchTheReferenceCatalogue) {
-  const auto reference = ReadSharedCsv("catalog.csv");
-  if (reference.empty()) GTEST_SKIP() << CYLHON_SHARED_DIR << "/data/sh3d/catalog.csv absent";
+  const auto reference = ReadReferenceCsv("catalog.csv");
+  ASSERT_FALSE(reference.empty()) << CYLHON_DATA_DIR << "/sh3d/catalog.csv absent or empty";
   EXPECT_EQ(catalog_->entries.size(), reference.size());
   size_t renderable = 0;
   for (const AssetEntry& entry : catalog_->entries) renderable += entry.renderable;
@@ -496,7 +497,7 @@ TEST_F(RealCatalog, ReallusionPersonLoadsUprightCentredWithoutTwins) {
     std::sort(key.begin(), key.end());
     EXPECT_TRUE(keys.insert(key).second);
   }
-  for (const auto& row : ReadSharedCsv("catalog.csv")) {
+  for (const auto& row : ReadReferenceCsv("catalog.csv")) {
     if (row.at("source") == "Reallusion" && row.at("id") == "1") {
       EXPECT_EQ(mesh.triangles.size(),
                 std::stoul(row.at("obj_triangles")) - std::stoul(row.at("obj_duplicate_faces")));
