@@ -3,13 +3,14 @@
 //   auto model = body::BodyModel::Load();                  // data/makehuman, unpacked by the build
 //   body::Subject person = body::DrawSubject(seed);         // sliders + suit, shoes, hair, colours
 //   body::PoseSpec pose = body::PoseSpec::Draw(body::PoseFamily::kWalking, seed);
-//   body::BodyMesh mesh = model->Build(person, pose);       // metres, z up, front +x, feet on z = 0
+//   body::BodyMesh mesh = model->Build(person, pose);       // metres, z up, front +x, feet on z =
+//   0
 //
-// Macro sliders morph the base mesh through the weighted targets; joints are means of joint vertices
-// of the morphed mesh; linear blend skinning with the CC0 weights poses it (BVH files or the pose
-// generator); garments and hair are fitted with their .mhclo on the morphed rest body and skinned
-// with it; body faces under clothes are hidden as the garments' delete_verts say. Formats and
-// arithmetic: docs/MAKEHUMAN.md. The model knows nothing of the simulator that renders it.
+// Macro sliders morph the base mesh through the weighted targets; joints are means of joint
+// vertices of the morphed mesh; linear blend skinning with the CC0 weights poses it (BVH files or
+// the pose generator); garments and hair are fitted with their .mhclo on the morphed rest body and
+// skinned with it; body faces under clothes are hidden as the garments' delete_verts say. Formats
+// and arithmetic: docs/MAKEHUMAN.md. The model knows nothing of the simulator that renders it.
 #pragma once
 
 #include <Eigen/Core>
@@ -82,7 +83,8 @@ struct Outfit {
   std::string suit, shoes, hair, hat;
   Eigen::Vector3f skin_rgb{0.59f, 0.44f, 0.34f};
   Eigen::Vector3f top_rgb{0.5f, 0.5f, 0.5f}, bottom_rgb{0.3f, 0.3f, 0.4f};
-  Eigen::Vector3f shoes_rgb{0.15f, 0.12f, 0.1f}, hair_rgb{0.2f, 0.15f, 0.1f}, hat_rgb{0.1f, 0.1f, 0.1f};
+  Eigen::Vector3f shoes_rgb{0.15f, 0.12f, 0.1f}, hair_rgb{0.2f, 0.15f, 0.1f},
+      hat_rgb{0.1f, 0.1f, 0.1f};
   bool thumb_colours = false;  // the suit in its own colours (its thumbnail's upper/lower halves)
 };
 
@@ -101,8 +103,8 @@ struct SubjectRanges {
   double age_min = 0.5, age_max = 0.85;       // 25 .. 70 years
   double hat_probability = 0.1;
 };
-/// \brief A subject drawn from `seed`: sliders, a gender-matched suit, shoes, hair, skin tone across
-/// the race mix, garment colours from the garments' own thumbnails or a clothing palette.
+/// \brief A subject drawn from `seed`: sliders, a gender-matched suit, shoes, hair, skin tone
+/// across the race mix, garment colours from the garments' own thumbnails or a clothing palette.
 Subject DrawSubject(uint64_t seed, const SubjectRanges& ranges = {});
 /// \brief The stable id of the sliders and outfit (what DrawSubject stores in Subject::id).
 std::string SubjectId(const BodyShape& shape, const Outfit& outfit);
@@ -118,12 +120,14 @@ struct BodyMesh {
   std::vector<Eigen::Vector3i> triangles;
   std::vector<int> triangle_part;  // index into parts
   std::vector<Part> parts;
-  std::vector<Eigen::Vector3f> bone_heads;  // every bone's posed head (BodyModel::Bone gives indices)
+  std::vector<Eigen::Vector3f>
+      bone_heads;  // every bone's posed head (BodyModel::Bone gives indices)
 };
 
 class BodyModel {
  public:
-  /// \brief Loads the data folder ("" = DefaultDataDir()); throws cylhon::Error naming a missing file.
+  /// \brief Loads the data folder ("" = DefaultDataDir()); throws cylhon::Error naming a missing
+  /// file.
   static std::shared_ptr<const BodyModel> Load(const std::string& data_dir = "");
   /// \brief $CYLHON_MAKEHUMAN_DIR, else the build tree's copy of data/makehuman/makehuman.tar.xz.
   static std::string DefaultDataDir();

@@ -21,7 +21,7 @@ struct Cloth {
   std::string kind;    // "clothes" or "hair"
   ClothFile file;
   QuadMesh mesh;
-  std::vector<Influences> influences;  // derived from the body weights (or the .mhw file)
+  std::vector<Influences> influences;       // derived from the body weights (or the .mhw file)
   Eigen::Vector3f thumb_top, thumb_bottom;  // thumbnail colours: upper and lower half
 };
 
@@ -39,6 +39,7 @@ struct RestBody {
   };
   std::vector<Worn> worn;
   std::vector<char> body_quad_visible;  // per base.obj quad: in group "body" and not hidden
+  std::vector<char> body_vertex;  // per base.obj vertex: a corner of a "body" quad (no helper)
 };
 
 struct BodyModel::Impl {
@@ -52,7 +53,8 @@ struct BodyModel::Impl {
   /// \brief A garment ("clothes") or hair ("hair") folder, loaded once.
   std::shared_ptr<const Cloth> ClothOf(const std::string& kind, const std::string& folder) const;
   /// \brief p = Σ w_k·B[v_k] + diag(s)·d over the garment's vertices (B: morphed rest mesh).
-  static std::vector<Eigen::Vector3f> Fit(const Cloth& cloth, const std::vector<Eigen::Vector3f>& body);
+  static std::vector<Eigen::Vector3f> Fit(const Cloth& cloth,
+                                          const std::vector<Eigen::Vector3f>& body);
   /// \brief The rest body of a subject (cached by id).
   std::shared_ptr<const RestBody> RestOf(const Subject& subject) const;
   /// \brief A BVH file's pose, loaded once.
@@ -69,7 +71,8 @@ struct BodyModel::Impl {
   mutable std::deque<std::pair<std::string, std::shared_ptr<const RestBody>>> rest_cache_;
 };
 
-/// \brief MakeHuman frame (dm, +Y up, front +Z, left +X) -> body frame (m, z up, front +x, left +y).
+/// \brief MakeHuman frame (dm, +Y up, front +Z, left +X) -> body frame (m, z up, front +x, left
+/// +y).
 inline Eigen::Vector3f ToBodyFrame(const Eigen::Vector3f& mh) {
   return Eigen::Vector3f(mh.z(), mh.x(), mh.y()) * 0.1f;
 }

@@ -54,8 +54,8 @@ std::vector<Influences> DerivedInfluences(const ClothFile& cloth, const Rig& rig
 void BodyShape::Check() const {
   auto slider = [](const char* name, double value, double min) {
     if (!(value >= min && value <= 1.0))
-      throw Error(std::string("body shape: ") + name + " = " + std::to_string(value) + " outside [" +
-                  std::to_string(min).substr(0, 3) + ", 1]");
+      throw Error(std::string("body shape: ") + name + " = " + std::to_string(value) +
+                  " outside [" + std::to_string(min).substr(0, 3) + ", 1]");
   };
   slider("gender", gender, 0);
   slider("age", age, 0.5);  // adults only: the child targets are not in the data
@@ -69,7 +69,8 @@ void BodyShape::Check() const {
 }
 
 std::string BodyModel::DefaultDataDir() {
-  if (const char* env = std::getenv("CYLHON_MAKEHUMAN_DIR"); env != nullptr && *env != '\0') return env;
+  if (const char* env = std::getenv("CYLHON_MAKEHUMAN_DIR"); env != nullptr && *env != '\0')
+    return env;
   return CYLHON_MAKEHUMAN_DIR;
 }
 
@@ -77,12 +78,14 @@ std::shared_ptr<const BodyModel> BodyModel::Load(const std::string& data_dir) {
   auto impl = std::make_shared<Impl>();
   impl->dir = data_dir.empty() ? DefaultDataDir() : data_dir;
   if (!std::filesystem::is_directory(impl->dir))
-    throw Error(impl->dir + ": MakeHuman data folder missing (the build unpacks "
+    throw Error(impl->dir +
+                ": MakeHuman data folder missing (the build unpacks "
                 "data/makehuman/makehuman.tar.xz; set body.data_dir or $CYLHON_MAKEHUMAN_DIR)");
   impl->base = ReadQuadObj(impl->dir + "/body/base.obj");
   const int vertex_count = static_cast<int>(impl->base.vertices.size());
-  impl->rig = std::make_unique<Rig>(ReadSkeleton(impl->dir + "/rig/default.mhskel"),
-                                    ReadWeights(impl->dir + "/rig/default_weights.mhw"), vertex_count);
+  impl->rig =
+      std::make_unique<Rig>(ReadSkeleton(impl->dir + "/rig/default.mhskel"),
+                            ReadWeights(impl->dir + "/rig/default_weights.mhw"), vertex_count);
   impl->is_body_quad.resize(impl->base.quads.size());
   for (size_t q = 0; q < impl->base.quads.size(); ++q) {
     const int group = impl->base.quad_group[q];
@@ -116,7 +119,8 @@ std::shared_ptr<const Target> BodyModel::Impl::TargetOf(const std::string& file)
 
 std::vector<Eigen::Vector3f> BodyModel::Impl::Morph(const BodyShape& shape) const {
   shape.Check();
-  // Σ w_t·Δ_t in double, added to the pristine base once (the order of the targets does not matter).
+  // Σ w_t·Δ_t in double, added to the pristine base once (the order of the targets does not
+  // matter).
   std::vector<Eigen::Vector3d> offset(base.vertices.size(), Eigen::Vector3d::Zero());
   for (const auto& weighted : MacroTargets(shape)) {
     const auto target = TargetOf(weighted.file);
@@ -139,7 +143,8 @@ std::shared_ptr<const Cloth> BodyModel::Impl::ClothOf(const std::string& kind,
   }
   const std::string folder_path = dir + "/" + key;
   const std::string mhclo = FirstWithExtension(folder_path, ".mhclo");
-  if (mhclo.empty()) throw Error(folder_path + ": no .mhclo (unknown " + kind + " '" + folder + "')");
+  if (mhclo.empty())
+    throw Error(folder_path + ": no .mhclo (unknown " + kind + " '" + folder + "')");
   auto cloth = std::make_shared<Cloth>();
   cloth->folder = folder;
   cloth->kind = kind;
@@ -147,7 +152,8 @@ std::shared_ptr<const Cloth> BodyModel::Impl::ClothOf(const std::string& kind,
   cloth->mesh = ReadQuadObj(cloth->file.obj_file);
   if (cloth->mesh.vertices.size() != cloth->file.refs.size())
     throw Error(mhclo + ": " + std::to_string(cloth->file.refs.size()) + " verts lines for the " +
-                std::to_string(cloth->mesh.vertices.size()) + " vertices of " + cloth->file.obj_file);
+                std::to_string(cloth->mesh.vertices.size()) + " vertices of " +
+                cloth->file.obj_file);
   for (const auto& ref : cloth->file.refs)
     for (int k = 0; k < (ref.single ? 1 : 3); ++k)
       if (ref.vertex[k] >= static_cast<int>(base.vertices.size()))
@@ -199,7 +205,8 @@ std::shared_ptr<const BvhFile> BodyModel::Impl::BvhOf(const std::string& stem) c
 }
 
 std::shared_ptr<const RestBody> BodyModel::Impl::RestOf(const Subject& subject) const {
-  const std::string key = subject.id.empty() ? SubjectId(subject.shape, subject.outfit) : subject.id;
+  const std::string key =
+      subject.id.empty() ? SubjectId(subject.shape, subject.outfit) : subject.id;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [id, rest] : rest_cache_)
@@ -229,16 +236,21 @@ std::shared_ptr<const RestBody> BodyModel::Impl::RestOf(const Subject& subject) 
     worn.split_colours = piece.split;
     rest->worn.push_back(std::move(worn));
   }
-  // Hidden body faces: a quad is hidden when all 4 of its vertices are deleted by the worn garments.
+  // Hidden body faces: a quad is hidden when all 4 of its vertices are deleted by the worn
+  // garments.
   std::vector<char> deleted(rest->vertices.size(), 0);
   for (const auto& worn : rest->worn)
     for (int v : worn.cloth->file.delete_vertices)
       if (v < static_cast<int>(deleted.size())) deleted[v] = 1;
   rest->body_quad_visible.resize(base.quads.size());
+  rest->body_vertex.assign(rest->vertices.size(), 0);
   for (size_t q = 0; q < base.quads.size(); ++q) {
     const auto& quad = base.quads[q];
-    const bool hidden = deleted[quad[0]] && deleted[quad[1]] && deleted[quad[2]] && deleted[quad[3]];
+    const bool hidden =
+        deleted[quad[0]] && deleted[quad[1]] && deleted[quad[2]] && deleted[quad[3]];
     rest->body_quad_visible[q] = is_body_quad[q] && !hidden;
+    if (is_body_quad[q])
+      for (int v : quad) rest->body_vertex[v] = 1;
   }
   // A garment is masked by the delete_verts of garments with a higher z_depth: its vertex is hidden
   // when its single ref is deleted, or when fewer than 2 of its 3 refs are visible.
@@ -254,7 +266,8 @@ std::shared_ptr<const RestBody> BodyModel::Impl::RestOf(const Subject& subject) 
       if (refs[i].single) {
         vertex_hidden[i] = masked[refs[i].vertex[0]];
       } else {
-        const int visible = !masked[refs[i].vertex[0]] + !masked[refs[i].vertex[1]] + !masked[refs[i].vertex[2]];
+        const int visible =
+            !masked[refs[i].vertex[0]] + !masked[refs[i].vertex[1]] + !masked[refs[i].vertex[2]];
         vertex_hidden[i] = visible < 2;
       }
     }

@@ -171,7 +171,8 @@ SkeletonFile ReadSkeleton(const std::string& path) {
           placed[name] = true;
         }
       }
-      if (skeleton.bones.size() == before) throw Error(path + ": bone parents form a cycle or name unknown bones");
+      if (skeleton.bones.size() == before)
+        throw Error(path + ": bone parents form a cycle or name unknown bones");
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(path + ": not a MakeHuman skeleton (" + e.what() + ")");
@@ -189,7 +190,8 @@ WeightsFile ReadWeights(const std::string& path) {
   try {
     for (const auto& [bone, pairs] : json.at("weights").items()) {
       auto& list = weights[bone];
-      for (const auto& pair : pairs) list.emplace_back(pair.at(0).get<int>(), pair.at(1).get<float>());
+      for (const auto& pair : pairs)
+        list.emplace_back(pair.at(0).get<int>(), pair.at(1).get<float>());
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(path + ": not a MakeHuman weights file (" + e.what() + ")");
@@ -255,7 +257,8 @@ BvhFile ReadBvh(const std::string& path) {
   for (auto& joint : bvh.joints) {
     joint.values.resize(joint.channels.size());
     for (auto& value : joint.values)
-      if (!(in >> value)) fail("frame 0 has fewer than the " + std::to_string(channel_count) + " channel values");
+      if (!(in >> value))
+        fail("frame 0 has fewer than the " + std::to_string(channel_count) + " channel values");
   }
   return bvh;
 }
@@ -327,8 +330,9 @@ ClothFile ReadCloth(const std::string& path) {
   if (cloth.obj_file.empty()) throw Error(path + ": no obj_file");
   if (cloth.refs.empty()) throw Error(path + ": no verts section");
   std::sort(cloth.delete_vertices.begin(), cloth.delete_vertices.end());
-  cloth.delete_vertices.erase(std::unique(cloth.delete_vertices.begin(), cloth.delete_vertices.end()),
-                              cloth.delete_vertices.end());
+  cloth.delete_vertices.erase(
+      std::unique(cloth.delete_vertices.begin(), cloth.delete_vertices.end()),
+      cloth.delete_vertices.end());
   return cloth;
 }
 

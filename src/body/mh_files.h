@@ -33,7 +33,7 @@ struct SkeletonFile {
     std::string name, parent;  // parent "" for the root
     std::string head_joint, tail_joint;
   };
-  std::vector<Bone> bones;                               // parents before children
+  std::vector<Bone> bones;                                 // parents before children
   std::map<std::string, std::vector<int>> joint_vertices;  // joint name -> vertex indices
 };
 SkeletonFile ReadSkeleton(const std::string& path);
@@ -46,10 +46,10 @@ WeightsFile ReadWeights(const std::string& path);
 struct BvhFile {
   struct Joint {
     std::string name;
-    int parent = -1;                     // index into joints
-    Eigen::Vector3d offset;              // OFFSET (file units and axes)
-    std::vector<std::string> channels;   // e.g. Xposition ... Zrotation
-    std::vector<double> values;          // frame 0's values of the channels
+    int parent = -1;                    // index into joints
+    Eigen::Vector3d offset;             // OFFSET (file units and axes)
+    std::vector<std::string> channels;  // e.g. Xposition ... Zrotation
+    std::vector<double> values;         // frame 0's values of the channels
     std::vector<int> children;
   };
   std::vector<Joint> joints;
@@ -59,8 +59,8 @@ BvhFile ReadBvh(const std::string& path);
 /// \brief A .mhclo (garment, hair) or .proxy file: how each of its OBJ's vertices follows the body.
 struct ClothFile {
   std::string name;
-  std::string obj_file;                   // absolute path of the garment OBJ
-  std::string weights_file;               // absolute path of vertexboneweights_file, or ""
+  std::string obj_file;      // absolute path of the garment OBJ
+  std::string weights_file;  // absolute path of vertexboneweights_file, or ""
   int z_depth = 50;
   struct Scale {
     int vertex_a = -1, vertex_b = -1;

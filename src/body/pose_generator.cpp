@@ -30,7 +30,9 @@ class PoseBuilder {
     CYLHON_CHECK(bone >= 0);
     return bone;
   }
-  static std::string Sided(const std::string& name, int side) { return name + (side > 0 ? ".L" : ".R"); }
+  static std::string Sided(const std::string& name, int side) {
+    return name + (side > 0 ? ".L" : ".R");
+  }
 
   /// Rotation of bone b in the posed world (product of the rotations from the root down).
   Eigen::Matrix3d Global(int bone) const {
@@ -57,7 +59,8 @@ class PoseBuilder {
   void Turn(const std::string& name, const Eigen::Vector3d& axis, double degrees) {
     const int bone = Bone(name);
     const Eigen::Matrix3d parent = ParentGlobal(bone);
-    pose_.rotation[bone] = parent.transpose() * Rotation(axis, degrees) * parent * pose_.rotation[bone];
+    pose_.rotation[bone] =
+        parent.transpose() * Rotation(axis, degrees) * parent * pose_.rotation[bone];
   }
   /// Points bone b along a posed-world direction (minimal rotation from where it points now).
   void Aim(const std::string& name, const Eigen::Vector3d& direction) {
@@ -73,14 +76,15 @@ class PoseBuilder {
   /// Upper arm hanging `spread` out to the side and `swing` forward (deg); elbow flexed forward.
   void Arm(int side, double spread, double swing, double elbow) {
     const double a = Radians(spread), w = Radians(swing);
-    const Eigen::Vector3d upper(side * std::sin(a), -std::cos(a) * std::cos(w), std::cos(a) * std::sin(w));
+    const Eigen::Vector3d upper(side * std::sin(a), -std::cos(a) * std::cos(w),
+                                std::cos(a) * std::sin(w));
     Aim(Sided("upperarm01", side), upper);
     Elbow(side, elbow);
   }
-  /// Elbow flexion: the forearm turns from the upper arm's direction towards the front.
-  void Elbow(int side, double degrees) {
+  /// Elbow flexion: the forearm turns from the upper arm's direction towards `hinge` (the front).
+  void Elbow(int side, double degrees, const Eigen::Vector3d& hinge = kFront) {
     const Eigen::Vector3d upper = Direction(Bone(Sided("upperarm01", side)));
-    Eigen::Vector3d towards = kFront - kFront.dot(upper) * upper;
+    Eigen::Vector3d towards = hinge - hinge.dot(upper) * upper;
     if (towards.norm() < 0.2) towards = kUp - kUp.dot(upper) * upper;
     towards.normalize();
     const double e = Radians(degrees);
@@ -135,13 +139,15 @@ void Walking(PoseBuilder& b, const PoseSpec& s, double leg_length_dm) {
   const double amplitude =
       std::asin(std::clamp(s.stride_m * 10.0 / (2.0 * leg_length_dm), 0.05, 0.6)) * 180.0 / M_PI;
   for (int side : {1, -1}) {
-    const double phase = side > 0 ? s.phase : std::fmod(s.phase + 0.5, 1.0);  // left heel strike at 0
+    const double phase =
+        side > 0 ? s.phase : std::fmod(s.phase + 0.5, 1.0);  // left heel strike at 0
     const double c = std::cos(2 * M_PI * phase);
     const double hip = amplitude * c + 4;
     // Knee: a little flexion in stance (loading), up to ~60° mid-swing.
     const double swing = phase >= 0.5 ? std::sin(2 * M_PI * (phase - 0.5)) : 0.0;
     const double stance = phase < 0.5 ? std::sin(2 * M_PI * phase) : 0.0;
-    const double knee = 5 + 10 * std::max(0.0, stance) + 55 * std::max(0.0, swing) * (amplitude / 22.0);
+    const double knee =
+        5 + 10 * std::max(0.0, stance) + 55 * std::max(0.0, swing) * (amplitude / 22.0);
     // Heel rises at push-off (phase ≈ 0.4–0.6).
     const double push_off = std::exp(-std::pow((phase - 0.52) / 0.08, 2));
     b.Leg(side, hip, knee, 25 * push_off + 10 * std::max(0.0, swing));
@@ -165,7 +171,8 @@ void Bending(PoseBuilder& b, const PoseSpec& s) {
   b.Bend(bend);
   // Arms hang towards the floor (one reaching lower).
   for (int side : {1, -1}) {
-    b.Aim(PoseBuilder::Sided("upperarm01", side), Eigen::Vector3d(side * 0.15, -1.0, side == s.side ? 0.35 : 0.15));
+    b.Aim(PoseBuilder::Sided("upperarm01", side),
+          Eigen::Vector3d(side * 0.15, -1.0, side == s.side ? 0.35 : 0.15));
     b.Elbow(side, side == s.side ? 8 : 25);
   }
   b.TurnHead(s.head_yaw_deg, -20);
@@ -197,7 +204,8 @@ void Crouching(PoseBuilder& b, const PoseSpec& s) {
 void ArmsCrossed(PoseBuilder& b, const PoseSpec& s) {
   for (int side : {1, -1}) {
     const bool front = side == s.side;  // this forearm lies over the other one
-    b.Aim(PoseBuilder::Sided("upperarm01", side), Eigen::Vector3d(side * 0.3, -1.0, front ? 0.55 : 0.45));
+    b.Aim(PoseBuilder::Sided("upperarm01", side),
+          Eigen::Vector3d(side * 0.3, -1.0, front ? 0.55 : 0.45));
     b.Aim(PoseBuilder::Sided("lowerarm01", side),
           Eigen::Vector3d(-side * 0.85, front ? 0.3 : 0.2, front ? 0.75 : 0.55));
   }
@@ -205,11 +213,11 @@ void ArmsCrossed(PoseBuilder& b, const PoseSpec& s) {
 }
 
 void Phone(PoseBuilder& b, const PoseSpec& s) {
+  // The elbow out and a little forward below the shoulder, the forearm folded up so the hand comes
+  // to the ear (aiming the forearm straight at the ear twisted the hand into the neck).
   const int side = s.side;
-  b.Aim(PoseBuilder::Sided("upperarm01", side), Eigen::Vector3d(side * 0.5, -0.55, 0.6));
-  const Eigen::Vector3d ear = b.PosedHead(b.Bone("head")) + Eigen::Vector3d(side * 0.75, 0.35, 0.15);
-  const Eigen::Vector3d elbow = b.PosedHead(b.Bone(PoseBuilder::Sided("lowerarm01", side)));
-  b.Aim(PoseBuilder::Sided("lowerarm01", side), ear - elbow);
+  b.Aim(PoseBuilder::Sided("upperarm01", side), Eigen::Vector3d(side * 0.6, -0.6, 0.45));
+  b.Elbow(side, 145, kUp - side * 0.5 * kLeft);
   b.Arm(-side, 8, 5, 15);
   b.TurnHead(s.head_yaw_deg, 5);
 }
@@ -225,23 +233,27 @@ void Carrying(PoseBuilder& b, const PoseSpec& s) {
 }
 
 void Leaning(PoseBuilder& b, const PoseSpec& s) {
-  // Leaning sideways on furniture: the trunk bends towards the support, the arm on that side reaches
-  // out and down to it, the other leg crosses in front.
+  // Leaning sideways on furniture: the trunk bends towards the support, the arm on that side
+  // reaches out and down to it, the other leg crosses in front.
   const int side = s.side;
-  b.BendSideways(side, 8 + 12 * s.amount);
+  const double lean = 8 + 12 * s.amount;
+  b.BendSideways(side, lean);
   b.Arm(side, 30 + 25 * s.amount, 5, 8);
-  b.Arm(-side, 8, 10, 25);
+  b.Arm(-side, 12 + lean, 10, 25);  // clear of the tilted trunk
   b.Leg(-side, 10, 12, 8, -8);
 }
 
 }  // namespace
 
-double LowestY(const Rig& rig, const RestBody& rest, const Pose& pose, const std::vector<int>& bones,
-               bool garments_too) {
+double LowestY(const Rig& rig, const RestBody& rest, const Pose& pose,
+               const std::vector<int>& bones, bool garments_too) {
   const auto transforms = BoneTransforms(rig, rest.heads, pose);
   double lowest = std::numeric_limits<double>::infinity();
-  auto scan = [&](const std::vector<Eigen::Vector3f>& vertices, const std::vector<Influences>& influences) {
+  auto scan = [&](const std::vector<Eigen::Vector3f>& vertices,
+                  const std::vector<Influences>& influences, const std::vector<char>* drawn) {
     for (size_t v = 0; v < vertices.size(); ++v) {
+      if (drawn != nullptr && !(*drawn)[v])
+        continue;  // helpers (the ground cube) never touch the seat
       const Influences& in = influences[v];
       if (std::find(bones.begin(), bones.end(), in.bone[0]) == bones.end()) continue;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -250,9 +262,9 @@ double LowestY(const Rig& rig, const RestBody& rest, const Pose& pose, const std
       lowest = std::min(lowest, sum.y());
     }
   };
-  scan(rest.vertices, rig.influences());
+  scan(rest.vertices, rig.influences(), &rest.body_vertex);
   if (garments_too)
-    for (const auto& worn : rest.worn) scan(worn.vertices, worn.cloth->influences);
+    for (const auto& worn : rest.worn) scan(worn.vertices, worn.cloth->influences, nullptr);
   return lowest;
 }
 
@@ -262,26 +274,45 @@ Pose GeneratePose(const PoseSpec& spec, const Rig& rig, const RestBody& rest) {
   const int foot = builder.Bone("foot.L");
   const double leg_length_dm = (rest.heads[thigh] - rest.heads[foot]).norm();
   switch (spec.family) {
-    case PoseFamily::kStanding: Standing(builder, spec); break;
-    case PoseFamily::kWalking: Walking(builder, spec, leg_length_dm); break;
-    case PoseFamily::kBending: Bending(builder, spec); break;
-    case PoseFamily::kReachingUp: ReachingUp(builder, spec); break;
-    case PoseFamily::kCrouching: Crouching(builder, spec); break;
-    case PoseFamily::kArmsCrossed: ArmsCrossed(builder, spec); break;
-    case PoseFamily::kPhone: Phone(builder, spec); break;
-    case PoseFamily::kCarrying: Carrying(builder, spec); break;
-    case PoseFamily::kLeaning: Leaning(builder, spec); break;
+    case PoseFamily::kStanding:
+      Standing(builder, spec);
+      break;
+    case PoseFamily::kWalking:
+      Walking(builder, spec, leg_length_dm);
+      break;
+    case PoseFamily::kBending:
+      Bending(builder, spec);
+      break;
+    case PoseFamily::kReachingUp:
+      ReachingUp(builder, spec);
+      break;
+    case PoseFamily::kCrouching:
+      Crouching(builder, spec);
+      break;
+    case PoseFamily::kArmsCrossed:
+      ArmsCrossed(builder, spec);
+      break;
+    case PoseFamily::kPhone:
+      Phone(builder, spec);
+      break;
+    case PoseFamily::kCarrying:
+      Carrying(builder, spec);
+      break;
+    case PoseFamily::kLeaning:
+      Leaning(builder, spec);
+      break;
     case PoseFamily::kSitting: {
-      // Hip flexion chosen so that the seat contact (the lowest point of pelvis and thighs) lies
-      // seat_height_m above the soles: bisection, the drop grows as the thighs tilt down.
+      // Hip flexion chosen so that the seat contact (the lowest point of the buttocks: pelvis and
+      // upper thighs) lies seat_height_m above the soles: bisection, the drop grows as the thighs
+      // tilt down.
       std::vector<int> seat_bones, sole_bones;
-      for (const char* name : {"root", "pelvis.L", "pelvis.R", "upperleg01.L", "upperleg01.R",
-                               "upperleg02.L", "upperleg02.R"})
+      for (const char* name : {"root", "pelvis.L", "pelvis.R", "upperleg01.L", "upperleg01.R"})
         seat_bones.push_back(builder.Bone(name));
       for (int b = 0; b < rig.bone_count(); ++b)
-        if (rig.name(b).rfind("foot", 0) == 0 || rig.name(b).rfind("toe", 0) == 0) sole_bones.push_back(b);
+        if (rig.name(b).rfind("foot", 0) == 0 || rig.name(b).rfind("toe", 0) == 0)
+          sole_bones.push_back(b);
       const double target_dm = spec.seat_height_m * 10.0;
-      double low = 60, high = 115;  // hip flexion (deg): high = thighs tilted up, seat lower
+      double low = 45, high = 115;  // hip flexion (deg): high = thighs tilted up, seat lower
       Pose pose;
       for (int iteration = 0; iteration < 24; ++iteration) {
         const double hip = 0.5 * (low + high);
@@ -289,7 +320,10 @@ Pose GeneratePose(const PoseSpec& spec, const Rig& rig, const RestBody& rest) {
         Sitting(trial, spec, hip);
         const double drop = LowestY(rig, rest, trial.pose(), seat_bones, true) -
                             LowestY(rig, rest, trial.pose(), sole_bones, true);
-        if (drop > target_dm) low = hip; else high = hip;
+        if (drop > target_dm)
+          low = hip;
+        else
+          high = hip;
         pose = trial.pose();
       }
       builder.pose() = pose;

@@ -25,7 +25,7 @@ Eigen::Vector3d Mean(const std::vector<Eigen::Vector3f>& mesh, const std::vector
 
 Eigen::Matrix3d AxisRotation(char axis, double degrees) {
   const double radians = degrees * M_PI / 180.0;
-  const Eigen::Vector3d unit = axis == 'X' ? Eigen::Vector3d::UnitX()
+  const Eigen::Vector3d unit = axis == 'X'   ? Eigen::Vector3d::UnitX()
                                : axis == 'Y' ? Eigen::Vector3d::UnitY()
                                              : Eigen::Vector3d::UnitZ();
   return Eigen::AngleAxisd(radians, unit).toRotationMatrix();
@@ -66,8 +66,8 @@ Rig::Rig(SkeletonFile skeleton, const WeightsFile& weights, int vertex_count) {
     for (const auto* list : {&head_vertices_.back(), &tail_vertices_.back()})
       for (int v : *list)
         if (v < 0 || v >= vertex_count)
-          throw Error("skeleton: joint of bone " + bone.name + " names vertex " + std::to_string(v) +
-                      " beyond the mesh's " + std::to_string(vertex_count));
+          throw Error("skeleton: joint of bone " + bone.name + " names vertex " +
+                      std::to_string(v) + " beyond the mesh's " + std::to_string(vertex_count));
   }
   CYLHON_CHECK(!names_.empty() && parent_[0] == -1);
   // Body weights: normalised per vertex (they are stored unnormalised), tiny ones dropped.
@@ -133,7 +133,8 @@ std::vector<Influences> Rig::InfluencesOf(const WeightsFile& weights, int vertex
   return influences;
 }
 
-std::vector<Eigen::Affine3d> BoneTransforms(const Rig& rig, const std::vector<Eigen::Vector3d>& heads,
+std::vector<Eigen::Affine3d> BoneTransforms(const Rig& rig,
+                                            const std::vector<Eigen::Vector3d>& heads,
                                             const Pose& pose) {
   CYLHON_CHECK(static_cast<int>(pose.rotation.size()) == rig.bone_count());
   std::vector<Eigen::Affine3d> transforms(rig.bone_count());
@@ -166,14 +167,16 @@ std::vector<Eigen::Vector3f> Skin(const std::vector<Eigen::Affine3d>& transforms
   for (size_t v = 0; v < rest.size(); ++v) {
     const Influences& in = influences[v];
     bool all_identity = true;
-    for (int k = 0; k < 6 && in.weight[k] > 0; ++k) all_identity = all_identity && identity[in.bone[k]];
+    for (int k = 0; k < 6 && in.weight[k] > 0; ++k)
+      all_identity = all_identity && identity[in.bone[k]];
     if (all_identity) {  // exactly the rest position (no rounding through the weighted sum)
       posed[v] = rest[v];
       continue;
     }
     const Eigen::Vector4f point(rest[v].x(), rest[v].y(), rest[v].z(), 1.0f);
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-    for (int k = 0; k < 6 && in.weight[k] > 0; ++k) sum += in.weight[k] * (matrices[in.bone[k]] * point);
+    for (int k = 0; k < 6 && in.weight[k] > 0; ++k)
+      sum += in.weight[k] * (matrices[in.bone[k]] * point);
     posed[v] = sum;
   }
   return posed;
@@ -183,7 +186,8 @@ Pose PoseFromBvh(const Rig& rig, const BvhFile& bvh, const std::vector<Eigen::Ve
                  const std::vector<Eigen::Vector3d>& tails, const std::string& path) {
   auto joint_named = [&](const std::string& name) {
     for (size_t j = 0; j < bvh.joints.size(); ++j)
-      if (rig.FindLoose(bvh.joints[j].name) >= 0 && rig.FindLoose(bvh.joints[j].name) == rig.FindLoose(name))
+      if (rig.FindLoose(bvh.joints[j].name) >= 0 &&
+          rig.FindLoose(bvh.joints[j].name) == rig.FindLoose(name))
         return static_cast<int>(j);
     return -1;
   };
@@ -192,9 +196,9 @@ Pose PoseFromBvh(const Rig& rig, const BvhFile& bvh, const std::vector<Eigen::Ve
     throw Error(path + ": no joint upperleg02.L with a child (needed for the axes and the scale)");
   const Eigen::Vector3d thigh_child = bvh.joints[bvh.joints[thigh].children[0]].offset;
   const int shin = joint_named("lowerleg02.L");
-  const Eigen::Vector3d shin_child =
-      shin >= 0 && !bvh.joints[shin].children.empty() ? bvh.joints[bvh.joints[shin].children[0]].offset
-                                                      : thigh_child;
+  const Eigen::Vector3d shin_child = shin >= 0 && !bvh.joints[shin].children.empty()
+                                         ? bvh.joints[bvh.joints[shin].children[0]].offset
+                                         : thigh_child;
   // Z-up files map (x, y, z) -> (x, z, −y): C = [[1,0,0],[0,0,1],[0,−1,0]]; rotations R -> C·R·Cᵀ.
   Eigen::Matrix3d to_mh = Eigen::Matrix3d::Identity();
   if (std::abs(shin_child.y()) <= std::abs(shin_child.z())) to_mh << 1, 0, 0, 0, 0, 1, 0, -1, 0;
@@ -207,7 +211,8 @@ Pose PoseFromBvh(const Rig& rig, const BvhFile& bvh, const std::vector<Eigen::Ve
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     for (size_t c = 0; c < joint.channels.size(); ++c) {
       const std::string& channel = joint.channels[c];
-      if (channel.size() != 9) throw Error(path + ": unknown channel " + channel + " of " + joint.name);
+      if (channel.size() != 9)
+        throw Error(path + ": unknown channel " + channel + " of " + joint.name);
       const char axis = static_cast<char>(std::toupper(static_cast<unsigned char>(channel[0])));
       if (channel.substr(1) == "rotation") {
         rotation = rotation * AxisRotation(axis, joint.values[c]);  // R = R_c1·R_c2·R_c3

@@ -1,9 +1,9 @@
-// The skeleton and its skinning (docs/MAKEHUMAN.md §4–6), in MakeHuman's frame (dm, +Y up, facing +Z,
-// left +X). A pose is one rotation per bone in REST WORLD AXES about the bone's head, plus a root
-// translation; bone b then moves points by
+// The skeleton and its skinning (docs/MAKEHUMAN.md §4–6), in MakeHuman's frame (dm, +Y up, facing
+// +Z, left +X). A pose is one rotation per bone in REST WORLD AXES about the bone's head, plus a
+// root translation; bone b then moves points by
 //   S_root = T(h_root + t)·R_root·T(−h_root),   S_b = S_parent·T(h_b)·R_b·T(−h_b),
-// which is how MakeHuman applies a BVH whose rest frames are world-aligned (the bone roll cancels), and
-// lets a generated pose say "rotate the knee about the body's left axis" directly. Linear blend
+// which is how MakeHuman applies a BVH whose rest frames are world-aligned (the bone roll cancels),
+// and lets a generated pose say "rotate the knee about the body's left axis" directly. Linear blend
 // skinning: v' = Σ_i w_i·S_{b_i}·v over a vertex's (at most 6, normalised) influences.
 #pragma once
 
@@ -39,11 +39,12 @@ class Rig {
   int parent(int bone) const { return parent_[bone]; }
   /// \brief The bone of this name (exact), or -1.
   int Find(const std::string& name) const;
-  /// \brief The bone whose name matches as MakeHuman matches BVH names (case-insensitive, ' ' and '-'
-  /// as '_'), or -1.
+  /// \brief The bone whose name matches as MakeHuman matches BVH names (case-insensitive, ' ' and
+  /// '-' as '_'), or -1.
   int FindLoose(const std::string& name) const;
 
-  /// \brief Per bone: its head and tail joints in a (morphed rest) mesh: means of the joint vertices.
+  /// \brief Per bone: its head and tail joints in a (morphed rest) mesh: means of the joint
+  /// vertices.
   void Joints(const std::vector<Eigen::Vector3f>& mesh, std::vector<Eigen::Vector3d>* heads,
               std::vector<Eigen::Vector3d>* tails) const;
 
@@ -61,7 +62,8 @@ class Rig {
   std::vector<WeightList> full_weights_;
 };
 
-/// \brief One rotation per bone (rest world axes, about the bone's head) and a root translation (dm).
+/// \brief One rotation per bone (rest world axes, about the bone's head) and a root translation
+/// (dm).
 struct Pose {
   std::vector<Eigen::Matrix3d> rotation;  // bone_count entries (identity: the rest pose)
   Eigen::Vector3d root_translation = Eigen::Vector3d::Zero();
@@ -73,7 +75,8 @@ struct Pose {
 };
 
 /// \brief S_b of every bone (parents first, as the rig orders them).
-std::vector<Eigen::Affine3d> BoneTransforms(const Rig& rig, const std::vector<Eigen::Vector3d>& heads,
+std::vector<Eigen::Affine3d> BoneTransforms(const Rig& rig,
+                                            const std::vector<Eigen::Vector3d>& heads,
                                             const Pose& pose);
 
 /// \brief v'_i = Σ w·S_b·v_i (linear blend skinning). Identity transforms reproduce `rest` exactly.
@@ -81,8 +84,9 @@ std::vector<Eigen::Vector3f> Skin(const std::vector<Eigen::Affine3d>& transforms
                                   const std::vector<Influences>& influences,
                                   const std::vector<Eigen::Vector3f>& rest);
 
-/// \brief A BVH's frame 0 as a pose of `rig` (docs/MAKEHUMAN.md §6: axis detection, Z-up conversion,
-/// Rx·Ry·Rz in channel order, OFFSETs ignored, root translation scaled by the leg length).
+/// \brief A BVH's frame 0 as a pose of `rig` (docs/MAKEHUMAN.md §6: axis detection, Z-up
+/// conversion, Rx·Ry·Rz in channel order, OFFSETs ignored, root translation scaled by the leg
+/// length).
 Pose PoseFromBvh(const Rig& rig, const BvhFile& bvh, const std::vector<Eigen::Vector3d>& heads,
                  const std::vector<Eigen::Vector3d>& tails, const std::string& path);
 

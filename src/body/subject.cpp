@@ -16,39 +16,49 @@ struct Named {
   PoseFamily family;
 };
 constexpr Named kFamilies[] = {
-    {"rest", PoseFamily::kRest},           {"bvh", PoseFamily::kBvh},
-    {"standing", PoseFamily::kStanding},   {"walking", PoseFamily::kWalking},
-    {"sitting", PoseFamily::kSitting},     {"bending", PoseFamily::kBending},
-    {"reaching", PoseFamily::kReachingUp}, {"crouching", PoseFamily::kCrouching},
-    {"arms_crossed", PoseFamily::kArmsCrossed}, {"phone", PoseFamily::kPhone},
-    {"carrying", PoseFamily::kCarrying},   {"leaning", PoseFamily::kLeaning},
+    {"rest", PoseFamily::kRest},
+    {"bvh", PoseFamily::kBvh},
+    {"standing", PoseFamily::kStanding},
+    {"walking", PoseFamily::kWalking},
+    {"sitting", PoseFamily::kSitting},
+    {"bending", PoseFamily::kBending},
+    {"reaching", PoseFamily::kReachingUp},
+    {"crouching", PoseFamily::kCrouching},
+    {"arms_crossed", PoseFamily::kArmsCrossed},
+    {"phone", PoseFamily::kPhone},
+    {"carrying", PoseFamily::kCarrying},
+    {"leaning", PoseFamily::kLeaning},
 };
 
 // The garments of the vendored data (folder names), by who wears them.
 const std::vector<std::string> kFemaleSuits = {"female_casualsuit01", "female_casualsuit02",
                                                "female_elegantsuit01", "female_sportsuit01"};
-const std::vector<std::string> kMaleSuits = {"male_casualsuit01", "male_casualsuit02", "male_casualsuit03",
-                                             "male_casualsuit04", "male_casualsuit05", "male_casualsuit06",
-                                             "male_elegantsuit01", "male_worksuit01"};
-const std::vector<std::string> kShoes = {"shoes01", "shoes02", "shoes03", "shoes04", "shoes05", "shoes06"};
-const std::vector<std::string> kFemaleHair = {"afro01", "bob01", "bob02", "braid01", "long01",
-                                              "ponytail01", "short02"};
+const std::vector<std::string> kMaleSuits = {
+    "male_casualsuit01", "male_casualsuit02", "male_casualsuit03",  "male_casualsuit04",
+    "male_casualsuit05", "male_casualsuit06", "male_elegantsuit01", "male_worksuit01"};
+const std::vector<std::string> kShoes = {"shoes01", "shoes02", "shoes03",
+                                         "shoes04", "shoes05", "shoes06"};
+const std::vector<std::string> kFemaleHair = {"afro01", "bob01",      "bob02",  "braid01",
+                                              "long01", "ponytail01", "short02"};
 const std::vector<std::string> kMaleHair = {"afro01", "short01", "short02", "short03", "short04"};
 
 using Rgb = Eigen::Vector3f;
 // Clothing colours people wear (sRGB 0..1); bottoms lean to the darker ones.
-const std::vector<Rgb> kTops = {{0.08f, 0.08f, 0.09f}, {0.25f, 0.25f, 0.27f}, {0.50f, 0.50f, 0.50f},
-                                {0.90f, 0.90f, 0.88f}, {0.12f, 0.15f, 0.30f}, {0.55f, 0.68f, 0.82f},
-                                {0.62f, 0.56f, 0.40f}, {0.50f, 0.10f, 0.12f}, {0.75f, 0.15f, 0.15f},
-                                {0.35f, 0.38f, 0.20f}, {0.20f, 0.45f, 0.30f}, {0.80f, 0.72f, 0.58f},
-                                {0.85f, 0.55f, 0.60f}, {0.85f, 0.75f, 0.30f}, {0.40f, 0.27f, 0.17f}};
-const std::vector<Rgb> kBottoms = {{0.08f, 0.08f, 0.09f}, {0.25f, 0.25f, 0.27f}, {0.12f, 0.15f, 0.30f},
-                                   {0.25f, 0.35f, 0.55f}, {0.62f, 0.56f, 0.40f}, {0.40f, 0.27f, 0.17f},
-                                   {0.50f, 0.50f, 0.50f}, {0.80f, 0.72f, 0.58f}};
-const std::vector<Rgb> kShoeColours = {{0.06f, 0.05f, 0.05f}, {0.30f, 0.18f, 0.10f},
-                                       {0.85f, 0.85f, 0.85f}, {0.40f, 0.40f, 0.42f}};
-const std::vector<Rgb> kHairColours = {{0.05f, 0.04f, 0.04f}, {0.17f, 0.10f, 0.06f}, {0.30f, 0.20f, 0.12f},
-                                       {0.45f, 0.20f, 0.10f}, {0.75f, 0.62f, 0.40f}};
+const std::vector<Rgb> kTops = {
+    {0.08f, 0.08f, 0.09f}, {0.25f, 0.25f, 0.27f}, {0.50f, 0.50f, 0.50f}, {0.90f, 0.90f, 0.88f},
+    {0.12f, 0.15f, 0.30f}, {0.55f, 0.68f, 0.82f}, {0.62f, 0.56f, 0.40f}, {0.50f, 0.10f, 0.12f},
+    {0.75f, 0.15f, 0.15f}, {0.35f, 0.38f, 0.20f}, {0.20f, 0.45f, 0.30f}, {0.80f, 0.72f, 0.58f},
+    {0.85f, 0.55f, 0.60f}, {0.85f, 0.75f, 0.30f}, {0.40f, 0.27f, 0.17f}};
+const std::vector<Rgb> kBottoms = {
+    {0.08f, 0.08f, 0.09f}, {0.25f, 0.25f, 0.27f}, {0.12f, 0.15f, 0.30f}, {0.25f, 0.35f, 0.55f},
+    {0.62f, 0.56f, 0.40f}, {0.40f, 0.27f, 0.17f}, {0.50f, 0.50f, 0.50f}, {0.80f, 0.72f, 0.58f}};
+const std::vector<Rgb> kShoeColours = {
+    {0.06f, 0.05f, 0.05f}, {0.30f, 0.18f, 0.10f}, {0.85f, 0.85f, 0.85f}, {0.40f, 0.40f, 0.42f}};
+const std::vector<Rgb> kHairColours = {{0.05f, 0.04f, 0.04f},
+                                       {0.17f, 0.10f, 0.06f},
+                                       {0.30f, 0.20f, 0.12f},
+                                       {0.45f, 0.20f, 0.10f},
+                                       {0.75f, 0.62f, 0.40f}};
 const Rgb kGreyHair{0.62f, 0.61f, 0.60f};
 // Skin: MakeHuman's litsphere blend colours per race (caucasian, african, asian).
 const Rgb kSkinCaucasian{0.843f, 0.639f, 0.517f}, kSkinAfrican{0.207f, 0.113f, 0.066f},
@@ -97,8 +107,9 @@ std::vector<PoseFamily> GeneratedPoseFamilies() {
 }
 
 std::vector<std::string> BvhPoseNames() {
-  return {"fight01", "fight02", "fight03", "fight04", "fly01", "fly02", "gym01", "run01", "sit01",
-          "standing01", "standing02", "standing03", "standing04", "standing05", "standing06"};
+  return {"fight01",    "fight02",    "fight03",    "fight04",    "fly01",
+          "fly02",      "gym01",      "run01",      "sit01",      "standing01",
+          "standing02", "standing03", "standing04", "standing05", "standing06"};
 }
 
 PoseSpec PoseSpec::Draw(PoseFamily family, uint64_t seed) {
@@ -109,7 +120,9 @@ PoseSpec PoseSpec::Draw(PoseFamily family, uint64_t seed) {
   spec.head_yaw_deg = Uniform(rng, -25, 25);
   spec.amount = Uniform(rng, 0, 1);
   switch (family) {
-    case PoseFamily::kBvh: spec.bvh = Pick(rng, BvhPoseNames()); break;
+    case PoseFamily::kBvh:
+      spec.bvh = Pick(rng, BvhPoseNames());
+      break;
     case PoseFamily::kStanding:
       spec.arm_spread_deg = Uniform(rng, 3, 18);
       spec.arm_swing_deg = Uniform(rng, -10, 15);
@@ -120,10 +133,17 @@ PoseSpec PoseSpec::Draw(PoseFamily family, uint64_t seed) {
       spec.stride_m = Uniform(rng, 0.5, 0.8);
       spec.head_yaw_deg *= 0.5;
       break;
-    case PoseFamily::kSitting: spec.seat_height_m = Uniform(rng, 0.40, 0.50); break;
-    case PoseFamily::kReachingUp: spec.side = static_cast<int>(std::uniform_int_distribution<int>(-1, 1)(rng)); break;
-    case PoseFamily::kCarrying: spec.box_size_m = Uniform(rng, 0.30, 0.45); break;
-    default: break;
+    case PoseFamily::kSitting:
+      spec.seat_height_m = Uniform(rng, 0.40, 0.50);
+      break;
+    case PoseFamily::kReachingUp:
+      spec.side = static_cast<int>(std::uniform_int_distribution<int>(-1, 1)(rng));
+      break;
+    case PoseFamily::kCarrying:
+      spec.box_size_m = Uniform(rng, 0.30, 0.45);
+      break;
+    default:
+      break;
   }
   return spec;
 }
@@ -131,19 +151,29 @@ PoseSpec PoseSpec::Draw(PoseFamily family, uint64_t seed) {
 std::string PoseSpec::Describe() const {
   std::string text = PoseFamilyName(family);
   switch (family) {
-    case PoseFamily::kBvh: return text + " " + bvh;
+    case PoseFamily::kBvh:
+      return text + " " + bvh;
     case PoseFamily::kStanding:
       return text + Format(" arms %.0f deg out %.0f deg forward", arm_spread_deg, arm_swing_deg);
-    case PoseFamily::kWalking: return text + Format(" phase %.2f stride %.2f m", phase, stride_m);
-    case PoseFamily::kSitting: return text + Format(" seat %.2f m", seat_height_m);
-    case PoseFamily::kCarrying: return text + Format(" box %.2f m", box_size_m);
+    case PoseFamily::kWalking:
+      return text + Format(" phase %.2f stride %.2f m", phase, stride_m);
+    case PoseFamily::kSitting:
+      return text + Format(" seat %.2f m", seat_height_m);
+    case PoseFamily::kCarrying:
+      return text + Format(" box %.2f m", box_size_m);
     case PoseFamily::kBending:
     case PoseFamily::kCrouching:
     case PoseFamily::kReachingUp:
-    case PoseFamily::kLeaning: return text + Format(" amount %.2f", amount) + (side > 0 ? " left" : side < 0 ? " right" : " both");
+    case PoseFamily::kLeaning:
+      return text + Format(" amount %.2f", amount) +
+             (side > 0   ? " left"
+              : side < 0 ? " right"
+                         : " both");
     case PoseFamily::kPhone:
-    case PoseFamily::kArmsCrossed: return text + (side > 0 ? " left" : " right");
-    default: return text;
+    case PoseFamily::kArmsCrossed:
+      return text + (side > 0 ? " left" : " right");
+    default:
+      return text;
   }
 }
 
@@ -151,14 +181,15 @@ std::string SubjectId(const BodyShape& shape, const Outfit& outfit) {
   std::ostringstream text;
   text.precision(9);
   text << shape.gender << ' ' << shape.age << ' ' << shape.muscle << ' ' << shape.weight << ' '
-       << shape.height << ' ' << shape.african << ' ' << shape.asian << ' ' << shape.caucasian << '|'
-       << outfit.suit << '|' << outfit.shoes << '|' << outfit.hair << '|' << outfit.hat << '|'
-       << outfit.thumb_colours;
+       << shape.height << ' ' << shape.african << ' ' << shape.asian << ' ' << shape.caucasian
+       << '|' << outfit.suit << '|' << outfit.shoes << '|' << outfit.hair << '|' << outfit.hat
+       << '|' << outfit.thumb_colours;
   for (const Rgb* rgb : {&outfit.skin_rgb, &outfit.top_rgb, &outfit.bottom_rgb, &outfit.shoes_rgb,
                          &outfit.hair_rgb, &outfit.hat_rgb})
     text << ' ' << rgb->x() << ' ' << rgb->y() << ' ' << rgb->z();
   char id[24];
-  std::snprintf(id, sizeof id, "mh-%016llx", static_cast<unsigned long long>(StableHash(text.str())));
+  std::snprintf(id, sizeof id, "mh-%016llx",
+                static_cast<unsigned long long>(StableHash(text.str())));
   return id;
 }
 
