@@ -49,6 +49,26 @@ find_library(TINYOBJLOADER_LIBRARY tinyobjloader REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# ---- vendored data (data/, each folder with its licence and provenance) ----
+# The CC0 MakeHuman subset is one deterministic .tar.xz; it is unpacked into the build tree whenever
+# the archive changes, and its path is the body model's default data folder.
+set(CYLHON_MAKEHUMAN_ARCHIVE ${CMAKE_SOURCE_DIR}/data/makehuman/makehuman.tar.xz)
+set(CYLHON_MAKEHUMAN_DIR ${CMAKE_BINARY_DIR}/data/makehuman)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CYLHON_MAKEHUMAN_ARCHIVE})
+file(SHA256 ${CYLHON_MAKEHUMAN_ARCHIVE} cylhon_makehuman_sha)
+if(NOT EXISTS ${CYLHON_MAKEHUMAN_DIR}/.sha256)
+  set(cylhon_makehuman_old "")
+else()
+  file(READ ${CYLHON_MAKEHUMAN_DIR}/.sha256 cylhon_makehuman_old)
+endif()
+if(NOT cylhon_makehuman_old STREQUAL cylhon_makehuman_sha)
+  message(STATUS "Unpacking data/makehuman/makehuman.tar.xz into ${CYLHON_MAKEHUMAN_DIR}")
+  file(REMOVE_RECURSE ${CYLHON_MAKEHUMAN_DIR})
+  file(ARCHIVE_EXTRACT INPUT ${CYLHON_MAKEHUMAN_ARCHIVE} DESTINATION ${CYLHON_MAKEHUMAN_DIR})
+  file(WRITE ${CYLHON_MAKEHUMAN_DIR}/.sha256 ${cylhon_makehuman_sha})
+endif()
 
 add_library(cylhon_deps_hdf5 INTERFACE)
 target_include_directories(cylhon_deps_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
@@ -114,7 +134,14 @@ target_link_libraries(cylhon_io PUBLIC cylhon_core PRIVATE cylhon_deps_hdf5 cylh
                       PkgConfig::OPENNI2 ${OpenCV_LIBS})
 target_include_directories(cylhon_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-set(CYLHON_STAGES core io)
+# The body model needs only core (and JSON + PNG readers for the MakeHuman files).
+cylhon_stage(body)
+target_link_libraries(cylhon_body PUBLIC cylhon_core PRIVATE nlohmann_json::nlohmann_json
+                      ${OpenCV_LIBS})
+target_include_directories(cylhon_body SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(cylhon_body PRIVATE CYLHON_MAKEHUMAN_DIR="${CYLHON_MAKEHUMAN_DIR}")
+
+set(CYLHON_STAGES core io body)
 foreach(stage sim calib cpc descriptor classify baselines eval)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
   if(stage_sources)
@@ -126,7 +153,7 @@ foreach(stage sim calib cpc descriptor classify baselines eval)
 endforeach()
 # Per-stage third-party libraries (kept out of the stages' public headers).
 if(TARGET cylhon_sim)
-  target_link_libraries(cylhon_sim PRIVATE embree cylhon_deps_tinyobj ${OpenCV_LIBS})
+  target_link_libraries(cylhon_sim PUBLIC cylhon_body PRIVATE embree cylhon_deps_tinyobj ${OpenCV_LIBS})
 endif()
 if(TARGET cylhon_calib)
   target_link_libraries(cylhon_calib PRIVATE Ceres::ceres cylhon_deps_pcl)

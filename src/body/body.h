@@ -99,8 +99,9 @@ struct Subject {
 
 /// \brief The ranges DrawSubject samples from.
 struct SubjectRanges {
-  double slider_min = 0.3, slider_max = 0.7;  // muscle, weight, height (plausible people)
-  double age_min = 0.5, age_max = 0.85;       // 25 .. 70 years
+  double slider_min = 0.3, slider_max = 0.7;   // muscle and weight (plausible people)
+  double height_min = 0.35, height_max = 0.6;  // men 162–187 cm, women 148–173 cm
+  double age_min = 0.5, age_max = 0.85;        // 25 .. 70 years
   double hat_probability = 0.1;
 };
 /// \brief A subject drawn from `seed`: sliders, a gender-matched suit, shoes, hair, skin tone

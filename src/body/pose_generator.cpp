@@ -143,11 +143,12 @@ void Walking(PoseBuilder& b, const PoseSpec& s, double leg_length_dm) {
         side > 0 ? s.phase : std::fmod(s.phase + 0.5, 1.0);  // left heel strike at 0
     const double c = std::cos(2 * M_PI * phase);
     const double hip = amplitude * c + 4;
-    // Knee: a little flexion in stance (loading), up to ~60° mid-swing.
+    // Knee: a little flexion in stance (loading), up to ~45° in swing (the foot clears the floor by
+    // centimetres, not decimetres).
     const double swing = phase >= 0.5 ? std::sin(2 * M_PI * (phase - 0.5)) : 0.0;
     const double stance = phase < 0.5 ? std::sin(2 * M_PI * phase) : 0.0;
     const double knee =
-        5 + 10 * std::max(0.0, stance) + 55 * std::max(0.0, swing) * (amplitude / 22.0);
+        5 + 10 * std::max(0.0, stance) + 40 * std::max(0.0, swing) * (amplitude / 22.0);
     // Heel rises at push-off (phase ≈ 0.4–0.6).
     const double push_off = std::exp(-std::pow((phase - 0.52) / 0.08, 2));
     b.Leg(side, hip, knee, 25 * push_off + 10 * std::max(0.0, swing));
@@ -157,11 +158,11 @@ void Walking(PoseBuilder& b, const PoseSpec& s, double leg_length_dm) {
   b.Bend(4);
 }
 
-void Sitting(PoseBuilder& b, const PoseSpec& s, double hip) {
+void Sitting(PoseBuilder& b, double hip) {
   // Shins near vertical (feet a little forward), feet flat; trunk upright, hands on the thighs.
   for (int side : {1, -1}) b.Leg(side, hip, hip - 5, 0, 4);
   b.Bend(-4);
-  for (int side : {1, -1}) b.Arm(side, 8, 30, 55);
+  for (int side : {1, -1}) b.Arm(side, 10, 12, 70);  // forearms along the thighs
 }
 
 void Bending(PoseBuilder& b, const PoseSpec& s) {
@@ -317,7 +318,7 @@ Pose GeneratePose(const PoseSpec& spec, const Rig& rig, const RestBody& rest) {
       for (int iteration = 0; iteration < 24; ++iteration) {
         const double hip = 0.5 * (low + high);
         PoseBuilder trial(rig, rest);
-        Sitting(trial, spec, hip);
+        Sitting(trial, hip);
         const double drop = LowestY(rig, rest, trial.pose(), seat_bones, true) -
                             LowestY(rig, rest, trial.pose(), sole_bones, true);
         if (drop > target_dm)

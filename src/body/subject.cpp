@@ -202,7 +202,7 @@ Subject DrawSubject(uint64_t seed, const SubjectRanges& ranges) {
   shape.age = Uniform(rng, ranges.age_min, ranges.age_max);
   shape.muscle = Uniform(rng, ranges.slider_min, ranges.slider_max);
   shape.weight = Uniform(rng, ranges.slider_min, ranges.slider_max);
-  shape.height = Uniform(rng, ranges.slider_min, ranges.slider_max);
+  shape.height = Uniform(rng, ranges.height_min, ranges.height_max);
   // Race mix: one dominant ancestry, some of the others.
   std::array<double, 3> race = {Uniform(rng, 0, 0.3), Uniform(rng, 0, 0.3), Uniform(rng, 0, 0.3)};
   race[std::uniform_int_distribution<int>(0, 2)(rng)] += Uniform(rng, 0.6, 1.0);

@@ -12,7 +12,7 @@
 namespace cylhon {
 namespace {
 
-const char* kLabelsHeader = "session,frame,class,subject,frontal_deg,split,x_m,y_m,radius_m,height_m";
+const char* kLabelsHeader = "session,frame,class,subject,frontal_deg,split,x_m,y_m,radius_m,height_m,pose";
 
 std::vector<std::string> SplitList(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -148,6 +148,7 @@ std::vector<FrameLabel> ReadLabels(const std::string& path) {
     label.y_m = ParseNumber(fields[7], where + " y_m");
     label.radius_m = ParseNumber(fields[8], where + " radius_m");
     label.height_m = ParseNumber(fields[9], where + " height_m");
+    if (fields.size() > 10) label.pose = fields[10];  // optional: recordings before issue 14 lack it
     labels.push_back(label);
   }
   return labels;
@@ -159,7 +160,7 @@ void WriteLabels(const std::string& path, const std::vector<FrameLabel>& labels)
     text += label.session + "," + std::to_string(label.frame) + "," + label.label_class + "," +
             label.subject + "," + FormatNumber(label.frontal_deg) + "," + label.split + "," +
             FormatNumber(label.x_m) + "," + FormatNumber(label.y_m) + "," +
-            FormatNumber(label.radius_m) + "," + FormatNumber(label.height_m) + "\n";
+            FormatNumber(label.radius_m) + "," + FormatNumber(label.height_m) + "," + label.pose + "\n";
   }
   WriteTextFileAtomically(path, text);
 }

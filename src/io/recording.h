@@ -38,6 +38,7 @@ struct FrameLabel {
   double y_m = 0;
   double radius_m = 0;      // footprint radius (half the larger horizontal extent)
   double height_m = 0;      // subject height
+  std::string pose;         // people: the pose family ("standing", "walking", "bvh-sit01", ...); else ""
   std::string SampleId() const;  // "session/frame", the candidates' /sample_id
 };
 

@@ -124,6 +124,7 @@ Placement Place(const AssetEntry& entry, double x_m, double y_m, double yaw_deg,
   placement.height_scale = height_scale;
   placement.radius_m = 0.5 * std::max(entry.width_m, entry.depth_m) * girth_scale;
   placement.height_m = (entry.elevation_m + entry.height_m) * height_scale;
+  if (entry.asset_class == "human") placement.pose = entry.pose;
   return placement;
 }
 
@@ -133,18 +134,21 @@ Mesh RoomMesh(const SceneOptions& options) {
 }
 
 Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const Placement& subject,
-                   const std::vector<Placement>& clutter, const Mesh* room) {
+                   const std::vector<Placement>& clutter, const Mesh* room,
+                   const std::vector<Mesh>* subject_meshes) {
   Scene scene;
   scene.meshes.push_back(room != nullptr ? *room : RoomMesh(options));
-  const auto add = [&](const Placement& placement) {
-    Mesh mesh = *assets.MeshOf(assets.catalog().Get(placement.asset_id));
+  const auto add = [&](const Placement& placement, const Mesh* prebuilt) {
+    Mesh mesh = prebuilt != nullptr ? *prebuilt : *assets.MeshOf(assets.catalog().Get(placement.asset_id));
     PlaceMesh(&mesh, placement.yaw_deg, placement.x_m, placement.y_m, placement.girth_scale,
               placement.height_scale);
     scene.meshes.push_back(std::move(mesh));
   };
-  add(subject);
+  add(subject, subject_meshes != nullptr ? &subject_meshes->front() : nullptr);
   scene.subject_mesh = 1;
-  for (const Placement& placement : clutter) add(placement);
+  for (const Placement& placement : clutter) add(placement, nullptr);
+  if (subject_meshes != nullptr)
+    for (size_t i = 1; i < subject_meshes->size(); ++i) add(subject, &(*subject_meshes)[i]);
   return scene;
 }
 

@@ -42,6 +42,7 @@ struct Placement {
   double girth_scale = 1, height_scale = 1;
   double radius_m = 0;       // footprint radius: half the larger horizontal extent
   double height_m = 0;       // top of the placed asset above the floor
+  std::string pose;          // people: the pose (family) labels.csv reports; objects: ""
 };
 
 /// \brief The assets a dataset draws from: the real catalogue, or generated stand-ins (tests).
@@ -69,9 +70,12 @@ Placement Place(const AssetEntry& entry, double x_m, double y_m, double yaw_deg,
 /// \brief The room mesh of the options.
 Mesh RoomMesh(const SceneOptions& options);
 
-/// \brief Scene = room (mesh 0), subject (mesh 1, Scene::subject_mesh), then clutter.
+/// \brief Scene = room (mesh 0), subject (mesh 1, Scene::subject_mesh), then clutter. A subject that
+/// is not a catalogue asset (a MakeHuman person) comes as `subject_meshes` in the asset frame: the
+/// person, then its props (placed like it, after the clutter).
 Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const Placement& subject,
-                   const std::vector<Placement>& clutter, const Mesh* room = nullptr);
+                   const std::vector<Placement>& clutter, const Mesh* room = nullptr,
+                   const std::vector<Mesh>* subject_meshes = nullptr);
 
 /// \brief Clutter placements from `pool` (entries with a footprint up to clutter_max_radius_m), not
 /// overlapping the disk keep_out_radius_m around the centre nor each other. May return fewer than

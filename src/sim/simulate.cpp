@@ -20,8 +20,9 @@
 #include "core/rng.h"
 #include "io/calibration_file.h"
 #include "io/oni.h"
-#include "sim/shapes.h"
 #include "io/pcd.h"
+#include "sim/people.h"
+#include "sim/shapes.h"
 
 namespace cylhon {
 
@@ -40,7 +41,21 @@ const OptionsBinding<DatasetOptions>& DatasetOptionsBinding() {
         .Int("frames_per_session", &DatasetOptions::frames_per_session, 1, 10000,
              "frames per session (one subject per session)")
         .Text("human_poses", &DatasetOptions::human_poses,
-              "comma list of poses: standing, holding, sitting, lying")
+              "Sweet Home 3D people: comma list of poses: standing, holding, sitting, lying")
+        .Choice("people_source", &DatasetOptions::people_source,
+                {{"sh3d", PeopleSource::kSh3d}, {"makehuman", PeopleSource::kMakeHuman},
+                 {"both", PeopleSource::kBoth}},
+                "who the people are: Sweet Home 3D figures, MakeHuman bodies (posed, dressed), or both")
+        .Real("makehuman_share", &DatasetOptions::makehuman_share, 0.0, 1.0,
+              "people_source = both: share of the human sessions with a MakeHuman person")
+        .Text("makehuman_poses", &DatasetOptions::makehuman_poses,
+              "MakeHuman people: comma list of pose families: standing, walking, sitting, bending, "
+              "reaching, crouching, arms_crossed, phone, carrying, leaning, bvh (one of the 15 CC0 BVH "
+              "poses)")
+        .Real("gait_phase_per_frame", &DatasetOptions::gait_phase_per_frame, 0.0, 1.0,
+              "walking MakeHuman people: gait phase advance between frames (a cycle is 1)")
+        .Text("body_data_dir", &DatasetOptions::body_data_dir,
+              "MakeHuman data folder; empty = the build's copy of data/makehuman (or $CYLHON_MAKEHUMAN_DIR)")
         .Choice("people", &DatasetOptions::people,
                 {{"train", PeoplePool::kTrain}, {"test", PeoplePool::kTest}, {"all", PeoplePool::kAll}},
                 "which side of the subject-disjoint people split")
@@ -179,12 +194,33 @@ std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const Dat
   return pool;
 }
 
+static std::string PoseLabel(const body::PoseSpec& pose) {
+  return pose.family == body::PoseFamily::kBvh ? "bvh-" + pose.bvh : body::PoseFamilyName(pose.family);
+}
+
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
-                                      uint64_t run_seed) {
+                                      uint64_t run_seed, const People* people) {
   const DatasetOptions& dataset = options.dataset;
   const SceneOptions& scene = options.scene;
+  const bool sh3d_people = dataset.people_source != PeopleSource::kMakeHuman;
+  const bool makehuman_people = dataset.people_source != PeopleSource::kSh3d;
   std::vector<const AssetEntry*> humans, objects;
-  if (dataset.human_captures > 0) humans = HumanPool(catalog, dataset);
+  if (dataset.human_captures > 0 && sh3d_people) humans = HumanPool(catalog, dataset);
+  std::vector<body::PoseFamily> families;
+  std::shared_ptr<const People> loaded;
+  if (dataset.human_captures > 0 && makehuman_people) {
+    families = ParsePoseFamilies(dataset.makehuman_poses, "[dataset] makehuman_poses");
+    if (people == nullptr) {
+      loaded = People::Load(dataset.body_data_dir);
+      people = loaded.get();
+    }
+  }
+  size_t makehuman_sessions = 0;
+  const size_t family_start =
+      families.empty() ? 0 : StableHash(dataset.split + "/makehuman_families", run_seed) % families.size();
+  const std::string side = dataset.people == PeoplePool::kTrain  ? "train"
+                           : dataset.people == PeoplePool::kTest ? "test"
+                                                                 : "all";
   const bool need_objects =
       dataset.object_captures > 0 || (dataset.human_captures > 0 && scene.clutter_max > 0);
   if (need_objects) objects = ObjectPool(catalog, dataset);
@@ -207,7 +243,21 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
       SessionPlan plan;
       plan.name = SessionName(plans.size());
       plan.label_class = label_class;
-      const AssetEntry& entry = *pool[static_cast<size_t>(k) % pool.size()];
+      if (label_class == "human" && makehuman_people) {
+        // MakeHuman sessions interleaved at exactly makehuman_share (no draw: the Sweet Home 3D
+        // sessions keep their own random draws).
+        const double share = dataset.makehuman_share;
+        plan.makehuman = !sh3d_people || std::floor((k + 1) * share + 1e-9) > std::floor(k * share + 1e-9);
+      }
+      const AssetEntry* entry = pool.empty() ? nullptr : pool[static_cast<size_t>(k) % pool.size()];
+      if (plan.makehuman) {
+        // Every listed family in turn (from a seeded start), so a dataset covers them evenly.
+        const body::PoseFamily family = families[(family_start + makehuman_sessions++) % families.size()];
+        plan.person = People::Subject(side, k);
+        plan.poses = People::SessionPoses(family, std::min(fps, captures - k * fps),
+                                          dataset.gait_phase_per_frame,
+                                          SeedFor(run_seed, dataset.split + "/makehuman_pose/" + plan.name));
+      }
       Rng rng(SeedFor(run_seed, dataset.split + "/session/" + plan.name));
       std::uniform_real_distribution<double> unit(0, 1);
       const auto symmetric = [&](double half_width) { return 1.0 + half_width * (2 * unit(rng) - 1); };
@@ -218,7 +268,19 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
       const double turn_sign = unit(rng) < 0.5 ? -1.0 : 1.0;
       const int frames = std::min(fps, captures - k * fps);
       for (int f = 0; f < frames; ++f) {
-        plan.frames.push_back(Place(entry, x, y, WrapDeg(yaw), girth_scale, height_scale));
+        if (plan.makehuman) {
+          // Body shape comes from the sliders: no scale jitter on MakeHuman people.
+          const PersonMeshes person = people->Build(plan.person, plan.poses[f]);
+          Placement placement;
+          placement.asset_id = plan.person.id;
+          placement.x_m = x, placement.y_m = y, placement.yaw_deg = WrapDeg(yaw);
+          placement.radius_m = person.radius_m;
+          placement.height_m = person.height_m;
+          placement.pose = PoseLabel(plan.poses[f]);
+          plan.frames.push_back(placement);
+        } else {
+          plan.frames.push_back(Place(*entry, x, y, WrapDeg(yaw), girth_scale, height_scale));
+        }
         yaw += turn_sign * scene.turn_deg_per_frame * (0.5 + unit(rng));
         const double step = scene.step_m_per_frame * (0.5 + unit(rng)), heading = 2 * M_PI * unit(rng);
         x += step * std::cos(heading);
@@ -236,7 +298,7 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
         for (const Placement& p : plan.frames) subject_radius = std::max(subject_radius, p.radius_m);
         std::vector<const AssetEntry*> clutter_pool;
         for (const AssetEntry* object : object_order) {
-          if (object->id != entry.id) clutter_pool.push_back(object);
+          if (plan.makehuman || object->id != entry->id) clutter_pool.push_back(object);
         }
         plan.clutter = PlaceClutter(scene, clutter_pool, count,
                                     scene.subject_area_radius_m + subject_radius,
@@ -265,6 +327,7 @@ std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const st
     label.y_m = p.y_m;
     label.radius_m = p.radius_m;
     label.height_m = p.height_m;
+    label.pose = p.pose;
     labels.push_back(label);
   };
   for (const SessionPlan& plan : plans) {
@@ -281,6 +344,7 @@ namespace {
 struct Writer {
   const SimulateOptions& options;
   const AssetSource& assets;
+  const People* people;  // MakeHuman sessions only
   const std::vector<KinectPose>& kinects;
   uint64_t run_seed;
   Mesh room;
@@ -336,7 +400,10 @@ struct Writer {
                     const std::string& folder) const {
     std::vector<std::vector<OniFrame>> frames(kinects.size());
     for (size_t f = 0; f < plan.frames.size(); ++f) {
-      const Scene scene = ComposeScene(options.scene, assets, plan.frames[f], plan.clutter, &room);
+      std::vector<Mesh> person;
+      if (plan.makehuman) person = people->Build(plan.person, plan.poses[f]).meshes;
+      const Scene scene = ComposeScene(options.scene, assets, plan.frames[f], plan.clutter, &room,
+                                       plan.makehuman ? &person : nullptr);
       const std::vector<KinectView> views = RenderAll(scene, plan.name + "/" + std::to_string(f));
       for (size_t k = 0; k < views.size(); ++k) {
         if (options.dataset.write_pcd) {
@@ -416,12 +483,15 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
           ? AssetSource::Generated()
           : AssetSource::FromCache(options.dataset.asset_cache.empty() ? DefaultAssetCache()
                                                                        : options.dataset.asset_cache);
-  const std::vector<SessionPlan> plans = PlanSessions(options, assets->catalog(), run_seed);
+  std::shared_ptr<const People> people;
+  if (options.dataset.human_captures > 0 && options.dataset.people_source != PeopleSource::kSh3d)
+    people = People::Load(options.dataset.body_data_dir);
+  const std::vector<SessionPlan> plans = PlanSessions(options, assets->catalog(), run_seed, people.get());
   const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
   if (options.calibration_target.enabled) {
     CalibrationTargetCentres(options.calibration_target, kinects, options.kinect, run_seed);
   }
-  const Writer writer{options, *assets, kinects, run_seed, RoomMesh(options.scene)};
+  const Writer writer{options, *assets, people.get(), kinects, run_seed, RoomMesh(options.scene)};
 
   const bool whole = shard.IsWhole();
   const std::string pid = std::to_string(::getpid());

@@ -10,6 +10,7 @@
 
 #include "core/config.h"
 #include "core/run_options.h"
+#include "body/body.h"
 #include "io/recording.h"
 #include "sim/kinect_renderer.h"
 #include "sim/platform.h"
@@ -18,6 +19,9 @@
 namespace cylhon {
 
 enum class PeoplePool { kTrain, kTest, kAll };
+enum class PeopleSource { kSh3d, kMakeHuman, kBoth };
+
+class People;
 
 /// \brief [dataset]: what a recording holds.
 struct DatasetOptions {
@@ -26,7 +30,14 @@ struct DatasetOptions {
   int human_captures = 0;                // frames whose subject is a person
   int object_captures = 0;               // frames whose subject is an object
   int frames_per_session = 4;            // frames per session (one subject per session)
-  std::string human_poses = "standing";  // comma list of poses: standing, holding, sitting, lying
+  std::string human_poses = "standing";  // Sweet Home 3D people: comma list of poses (standing, holding, sitting, lying)
+  PeopleSource people_source = PeopleSource::kBoth;  // sh3d | makehuman | both: who the people are
+  double makehuman_share = 0.5;          // both: share of the human sessions with a MakeHuman person
+  std::string makehuman_poses =          // MakeHuman people: comma list of pose families
+      "standing, walking, sitting, bending, reaching, crouching, arms_crossed, phone, carrying, "
+      "leaning, bvh";
+  double gait_phase_per_frame = 0.15;    // walking MakeHuman people: gait phase advance per frame
+  std::string body_data_dir;             // MakeHuman data folder; empty = the build's copy of data/makehuman
   PeoplePool people = PeoplePool::kTrain;  // train | test | all: the subject-disjoint people split
   double test_people_fraction = 0.3;     // share of each pose's people held out for the test sets
   bool include_reserved = false;         // also use the reserved (unseen-library) people
@@ -58,6 +69,9 @@ struct SessionPlan {
   std::string label_class;          // "human" or "object"
   std::vector<Placement> frames;    // the subject in each frame
   std::vector<Placement> clutter;
+  bool makehuman = false;                  // the subject is a MakeHuman person (body model) ...
+  body::Subject person;                    // ... this one
+  std::vector<body::PoseSpec> poses;       // ... posed so in each frame
 };
 
 /// \brief Test people: per pose, the ceil(fraction · n) people with the smallest StableHash(id). The
@@ -68,9 +82,10 @@ bool IsTestPerson(const AssetCatalog& catalog, const AssetEntry& person, double 
 std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog, const DatasetOptions& options);
 std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const DatasetOptions& options);
 
-/// \brief Every session of the dataset (pure function of options, catalogue and seed).
+/// \brief Every session of the dataset (pure function of options, catalogue and seed). MakeHuman
+/// sessions need the body model (`people`; null: loaded from [dataset] body_data_dir).
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
-                                      uint64_t run_seed);
+                                      uint64_t run_seed, const People* people = nullptr);
 
 /// \brief labels.csv rows of the plans: the subject of each frame, then each clutter object.
 std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const std::string& split);
