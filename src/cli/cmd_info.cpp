@@ -1,6 +1,7 @@
-// cylhon info FILE_OR_DIR: what a recording folder, a cylhon .h5 store or a single input file (.oni,
-// .pcd, calibration .yml, config .ini, model .svm; info_files.cpp) holds. Reads the whole file through
-// the same readers the stages use, so a bad file is refused here exactly as it would be there.
+// cylhon info FILE_OR_DIR: what a recording folder, a cylhon .h5 store or a single input file
+// (.oni, .pcd, calibration .yml, config .ini, model .svm; info_files.cpp) holds. Reads the whole
+// file through the same readers the stages use, so a bad file is refused here exactly as it would
+// be there.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -31,10 +32,13 @@ void PrintAttributes(const StoreAttributes& attributes) {
   }
 }
 
-std::string LabelName(int label) { return label == 1 ? "human" : label == 0 ? "object" : "remnant"; }
+std::string LabelName(int label) {
+  return label == 1 ? "human" : label == 0 ? "object" : "remnant";
+}
 
-// Issue 4's measure: every labelled frame of the source recording should yield one candidate per label
-// matched to its subject; the frames that do not are listed (labels.csv of `source_recording`).
+// Issue 4's measure: every labelled frame of the source recording should yield one candidate per
+// label matched to its subject; the frames that do not are listed (labels.csv of
+// `source_recording`).
 void PrintFrameAccounting(const CandidateSet& set) {
   const auto source = set.attributes.find("source_recording");
   const auto shard = set.attributes.find("shard");
@@ -67,14 +71,16 @@ void PrintFrameAccounting(const CandidateSet& set) {
     const auto found = matched.find(sample_id);
     const int count = found == matched.end() ? 0 : found->second;
     if (count == entry.second) continue;
-    others.push_back(sample_id + " (" + entry.first->label_class + " " + entry.first->subject + "): " +
-                     std::to_string(count) + " of " + std::to_string(entry.second) + " labels matched");
+    others.push_back(sample_id + " (" + entry.first->label_class + " " + entry.first->subject +
+                     "): " + std::to_string(count) + " of " + std::to_string(entry.second) +
+                     " labels matched");
   }
   std::printf("  labelled frames with one matched candidate per label: %zu of %zu (%.1f %%)\n",
               labelled.size() - others.size(), labelled.size(),
               labelled.empty() ? 0.0 : 100.0 * (labelled.size() - others.size()) / labelled.size());
   constexpr size_t kListed = 30;
-  for (size_t i = 0; i < others.size() && i < kListed; ++i) std::printf("    %s\n", others[i].c_str());
+  for (size_t i = 0; i < others.size() && i < kListed; ++i)
+    std::printf("    %s\n", others[i].c_str());
   if (others.size() > kListed) std::printf("    ... and %zu more\n", others.size() - kListed);
 }
 
@@ -95,7 +101,8 @@ void InfoCandidates(const std::string& path) {
   std::printf("%s: candidates store, %zu clouds, %zu points, %zu frames, %zu subjects/assets\n",
               path.c_str(), set.candidates.size(), points, samples.size(), subjects.size());
   for (const auto& [view, count] : by_view) {
-    std::printf("  view %-3s %d clouds\n", view == -1 ? "CPC" : std::to_string(view).c_str(), count);
+    std::printf("  view %-3s %d clouds\n", view == -1 ? "CPC" : std::to_string(view).c_str(),
+                count);
   }
   for (const auto& [label, count] : by_label) std::printf("  CPC %-8s %d\n", label.c_str(), count);
   if (empty) std::printf("  %zu empty clouds\n", empty);
@@ -115,17 +122,18 @@ void InfoDescriptors(const std::string& path) {
     if (!set.true_front[row]) hypotheses.insert(set.hypothesis_deg[row]);
     views.insert(set.view[row]);
   }
-  std::printf("%s: descriptors store, %zu rows x D = %d, %zu hypotheses, %zu true-front rows, %zu views\n",
-              path.c_str(), set.rows(), set.dimension, hypotheses.size(), true_front, views.size());
+  std::printf(
+      "%s: descriptors store, %zu rows x D = %d, %zu hypotheses, %zu true-front rows, %zu views\n",
+      path.c_str(), set.rows(), set.dimension, hypotheses.size(), true_front, views.size());
   for (const auto& [label, count] : by_label) std::printf("  %-8s %d rows\n", label.c_str(), count);
   PrintAttributes(set.attributes);
 }
 
 void InfoRecording(const std::string& dir) {
   const RecordingInfo info = ReadRecordingInfo(dir);
-  std::printf("%s: recording, %d Kinects %dx%d @ %d fps, %zu sessions, ONI %s, PCD %s\n", dir.c_str(),
-              info.kinect_count, info.width, info.height, info.fps, info.sessions.size(),
-              info.has_oni ? "yes" : "no", info.has_pcd ? "yes" : "no");
+  std::printf("%s: recording, %d Kinects %dx%d @ %d fps, %zu sessions, ONI %s, PCD %s\n",
+              dir.c_str(), info.kinect_count, info.width, info.height, info.fps,
+              info.sessions.size(), info.has_oni ? "yes" : "no", info.has_pcd ? "yes" : "no");
   std::printf("  provenance: %s\n", info.provenance.c_str());
   const std::string initial = dir + "/calibration_initial.yml";
   const Calibration calibration = ReadCalibration(initial);
@@ -158,15 +166,29 @@ void InfoRecording(const std::string& dir) {
   const auto labels = ReadLabels(dir + "/labels.csv");
   std::map<std::string, std::map<std::string, int>> counts;
   std::map<std::string, std::set<std::string>> subjects;
+  std::map<std::string, std::map<std::string, int>> poses;  // split -> pose -> human frames
+  std::map<std::string, int> makehuman;                     // split -> MakeHuman human frames
   for (const auto& label : labels) {
     ++counts[label.split][label.label_class];
     subjects[label.split].insert(label.subject);
+    if (label.label_class == "human") {
+      ++poses[label.split][label.pose.empty() ? "?" : label.pose];
+      makehuman[label.split] += label.subject.rfind("mh-", 0) == 0;
+    }
   }
   std::printf("  labels.csv: %zu frames\n", labels.size());
   for (const auto& [split, by_class] : counts) {
     std::printf("    %-10s", split.c_str());
-    for (const auto& [label_class, count] : by_class) std::printf(" %s %d", label_class.c_str(), count);
+    for (const auto& [label_class, count] : by_class)
+      std::printf(" %s %d", label_class.c_str(), count);
     std::printf("  (%zu subjects/assets)\n", subjects[split].size());
+    if (poses.count(split)) {
+      const int humans = by_class.count("human") ? by_class.at("human") : 0;
+      std::printf("      people: %d MakeHuman, %d Sweet Home 3D; poses:", makehuman[split],
+                  humans - makehuman[split]);
+      for (const auto& [pose, count] : poses[split]) std::printf(" %s %d", pose.c_str(), count);
+      std::printf("\n");
+    }
   }
   if (missing) throw Error(dir + ": " + std::to_string(missing) + " recording files are missing");
 }
@@ -178,7 +200,8 @@ int RunInfo(const CommandContext& context) {
     InfoRecording(path);
     if (context.args.count("preview")) {
       const std::string png = context.args["preview"].as<std::string>();
-      WriteRecordingPreview(path, context.args["session"].as<std::string>(), context.args["frame"].as<int>(), png);
+      WriteRecordingPreview(path, context.args["session"].as<std::string>(),
+                            context.args["frame"].as<int>(), png);
       std::printf("  preview: %s\n", png.c_str());
     }
     return 0;
@@ -199,16 +222,22 @@ int RunInfo(const CommandContext& context) {
 }
 
 const bool kRegistered = RegisterCommand(
-    {"info", "what a recording, .h5 store, .oni, .pcd, .yml, .ini or .svm holds (refuses bad files)",
+    {"info",
+     "what a recording, .h5 store, .oni, .pcd, .yml, .ini or .svm holds (refuses bad files)",
      "cylhon info FILE_OR_DIR [--preview sheet.png [--session S] [--frame F]]",
      [](po::options_description& options) {
-       options.add_options()("path", po::value<std::string>(), "a recording folder, a .h5 store, or an .oni, .pcd, calibration .yml, config .ini or model .svm file")(
+       options.add_options()("path", po::value<std::string>(),
+                             "a recording folder, a .h5 store, or an .oni, .pcd, calibration .yml, "
+                             "config .ini or model .svm file")(
            "preview", po::value<std::string>(),
-           "recording: write a PNG contact sheet (depth + RGB per Kinect, top view of the fused cloud)")(
-           "session", po::value<std::string>()->default_value(""), "preview: session (default: the first)")(
+           "recording: write a PNG contact sheet (depth + RGB per Kinect, top view of the fused "
+           "cloud)")("session", po::value<std::string>()->default_value(""),
+                     "preview: session (default: the first)")(
            "frame", po::value<int>()->default_value(0), "preview: frame index within the session");
      },
-     {"path"}, false, RunInfo});
+     {"path"},
+     false,
+     RunInfo});
 
 }  // namespace
 }  // namespace cylhon::cli

@@ -39,7 +39,7 @@ struct TestRecording {
     info.provenance = "reconstruct_bad_input_test";
     WriteRecordingInfo(dir, info);
     WriteCalibration(dir + "/calibration_initial.yml", calibration);
-    FrameLabel label{"s1", 0, "human", "p07", 45.0, "test", 0.4, 0.2, 0.2, 1.7};
+    FrameLabel label{"s1", 0, "human", "p07", 45.0, "test", 0.4, 0.2, 0.2, 1.7, "standing"};
     WriteLabels(dir + "/labels.csv", {label});
 
     for (int k = 0; k < 3; ++k) {

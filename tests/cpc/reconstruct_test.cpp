@@ -109,8 +109,8 @@ TEST(Reconstruct, BoxAndPersonAreMatchedToTheirLabels) {
   auto candidates =
       ReconstructDepthFrame(Render(scene, calibration), calibration, ReconstructOptions());
   ASSERT_EQ(candidates.size(), 2u);
-  FrameLabel person{"s001", 7, "human", "p01", 90.0, "train", 0.6, 0.0, 0.2, 1.7};
-  FrameLabel box{"s001", 7, "object", "box", NAN, "train", -0.65, -0.1, 0.32, 0.8};
+  FrameLabel person{"s001", 7, "human", "p01", 90.0, "train", 0.6, 0.0, 0.2, 1.7, "standing"};
+  FrameLabel box{"s001", 7, "object", "box", NAN, "train", -0.65, -0.1, 0.32, 0.8, ""};
   MatchLabels(&candidates, {person, box}, person.SampleId(), ReconstructOptions());
   int humans = 0, objects = 0;
   for (const auto& candidate : candidates) {
