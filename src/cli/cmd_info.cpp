@@ -2,6 +2,7 @@
 // (.oni, .pcd, calibration .yml, config .ini, model .svm; info_files.cpp) holds. Reads the whole
 // file through the same readers the stages use, so a bad file is refused here exactly as it would
 // be there.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -168,9 +169,21 @@ void InfoRecording(const std::string& dir) {
   std::map<std::string, std::set<std::string>> subjects;
   std::map<std::string, std::map<std::string, int>> poses;  // split -> pose -> human frames
   std::map<std::string, int> makehuman;                     // split -> MakeHuman human frames
+  // split -> subject frames by visible fraction (< 0.4, 0.4–0.9, >= 0.9, unmeasured), and with an
+  // object within 0.5 m (the KITTI-like difficulty of issue 15)
+  std::map<std::string, std::array<int, 4>> visibility;
+  std::map<std::string, int> crowded;
   for (const auto& label : labels) {
     ++counts[label.split][label.label_class];
     subjects[label.split].insert(label.subject);
+    if (!std::isnan(label.visible_fraction) || label.label_class == "human") {
+      const double v = label.visible_fraction;
+      auto& bins = visibility[label.split];
+      if (!std::isnan(v) || !std::isnan(label.nearest_object_m)) {
+        ++bins[std::isnan(v) ? 3 : v < 0.4 ? 0 : v < 0.9 ? 1 : 2];
+        crowded[label.split] += label.nearest_object_m < 0.5;
+      }
+    }
     if (label.label_class == "human") {
       ++poses[label.split][label.pose.empty() ? "?" : label.pose];
       makehuman[label.split] += label.subject.rfind("mh-", 0) == 0;
@@ -188,6 +201,14 @@ void InfoRecording(const std::string& dir) {
                   humans - makehuman[split]);
       for (const auto& [pose, count] : poses[split]) std::printf(" %s %d", pose.c_str(), count);
       std::printf("\n");
+    }
+    if (visibility.count(split)) {
+      const auto& bins = visibility[split];
+      std::printf(
+          "      subjects visible < 0.4: %d, 0.4-0.9: %d, >= 0.9: %d%s; an object within 0.5 m: "
+          "%d\n",
+          bins[0], bins[1], bins[2],
+          bins[3] ? (", unmeasured: " + std::to_string(bins[3])).c_str() : "", crowded[split]);
     }
   }
   if (missing) throw Error(dir + ": " + std::to_string(missing) + " recording files are missing");

@@ -12,7 +12,9 @@
 namespace cylhon {
 namespace {
 
-const char* kLabelsHeader = "session,frame,class,subject,frontal_deg,split,x_m,y_m,radius_m,height_m,pose";
+const char* kLabelsHeader =
+    "session,frame,class,subject,frontal_deg,split,x_m,y_m,radius_m,height_m,pose,visible_fraction,"
+    "nearest_object_m";
 
 std::vector<std::string> SplitList(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -148,7 +150,10 @@ std::vector<FrameLabel> ReadLabels(const std::string& path) {
     label.y_m = ParseNumber(fields[7], where + " y_m");
     label.radius_m = ParseNumber(fields[8], where + " radius_m");
     label.height_m = ParseNumber(fields[9], where + " height_m");
-    if (fields.size() > 10) label.pose = fields[10];  // optional: recordings before issue 14 lack it
+    // Optional columns: recordings made before they existed lack them.
+    if (fields.size() > 10) label.pose = fields[10];
+    if (fields.size() > 11) label.visible_fraction = ParseNumber(fields[11], where + " visible_fraction");
+    if (fields.size() > 12) label.nearest_object_m = ParseNumber(fields[12], where + " nearest_object_m");
     labels.push_back(label);
   }
   return labels;
@@ -160,7 +165,8 @@ void WriteLabels(const std::string& path, const std::vector<FrameLabel>& labels)
     text += label.session + "," + std::to_string(label.frame) + "," + label.label_class + "," +
             label.subject + "," + FormatNumber(label.frontal_deg) + "," + label.split + "," +
             FormatNumber(label.x_m) + "," + FormatNumber(label.y_m) + "," +
-            FormatNumber(label.radius_m) + "," + FormatNumber(label.height_m) + "," + label.pose + "\n";
+            FormatNumber(label.radius_m) + "," + FormatNumber(label.height_m) + "," + label.pose + "," +
+            FormatNumber(label.visible_fraction) + "," + FormatNumber(label.nearest_object_m) + "\n";
   }
   WriteTextFileAtomically(path, text);
 }

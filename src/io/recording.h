@@ -8,6 +8,7 @@
 //   <recording>/labels.csv               session,frame,class,subject,frontal_deg,split,x_m,y_m,radius_m,height_m
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,8 @@ struct FrameLabel {
   double radius_m = 0;      // footprint radius (half the larger horizontal extent)
   double height_m = 0;      // subject height
   std::string pose;         // people: the pose family ("standing", "walking", "bvh-sit01", ...); else ""
+  double visible_fraction = NAN;  // subject rows: share of it the Kinects see (occlusion); NaN unmeasured
+  double nearest_object_m = NAN;  // subject rows: distance to the nearest other object (inf: none)
   std::string SampleId() const;  // "session/frame", the candidates' /sample_id
 };
 

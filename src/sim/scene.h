@@ -4,6 +4,7 @@
 // run seed and the session index, so labels are known without rendering and any shard can recompute them.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -43,6 +44,8 @@ struct Placement {
   double radius_m = 0;       // footprint radius: half the larger horizontal extent
   double height_m = 0;       // top of the placed asset above the floor
   std::string pose;          // people: the pose (family) labels.csv reports; objects: ""
+  double visible_fraction = NAN;  // the subject: share the Kinects see (sim/difficulty.h); NaN unmeasured
+  double nearest_object_m = NAN;  // the subject: distance to the nearest clutter object (m)
 };
 
 /// \brief The assets a dataset draws from: the real catalogue, or generated stand-ins (tests).

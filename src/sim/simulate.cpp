@@ -21,6 +21,7 @@
 #include "io/calibration_file.h"
 #include "io/oni.h"
 #include "io/pcd.h"
+#include "sim/difficulty.h"
 #include "sim/people.h"
 #include "sim/shapes.h"
 
@@ -42,23 +43,31 @@ const OptionsBinding<DatasetOptions>& DatasetOptionsBinding() {
              "frames per session (one subject per session)")
         .Text("human_poses", &DatasetOptions::human_poses,
               "Sweet Home 3D people: comma list of poses: standing, holding, sitting, lying")
-        .Choice("people_source", &DatasetOptions::people_source,
-                {{"sh3d", PeopleSource::kSh3d}, {"makehuman", PeopleSource::kMakeHuman},
-                 {"both", PeopleSource::kBoth}},
-                "who the people are: Sweet Home 3D figures, MakeHuman bodies (posed, dressed), or both")
+        .Choice(
+            "people_source", &DatasetOptions::people_source,
+            {{"sh3d", PeopleSource::kSh3d},
+             {"makehuman", PeopleSource::kMakeHuman},
+             {"both", PeopleSource::kBoth}},
+            "who the people are: Sweet Home 3D figures, MakeHuman bodies (posed, dressed), or both")
         .Real("makehuman_share", &DatasetOptions::makehuman_share, 0.0, 1.0,
               "people_source = both: share of the human sessions with a MakeHuman person")
         .Text("makehuman_poses", &DatasetOptions::makehuman_poses,
               "MakeHuman people: comma list of pose families: standing, walking, sitting, bending, "
-              "reaching, crouching, arms_crossed, phone, carrying, leaning, bvh (one of the 15 CC0 BVH "
+              "reaching, crouching, arms_crossed, phone, carrying, leaning, bvh (one of the 15 CC0 "
+              "BVH "
               "poses)")
         .Real("gait_phase_per_frame", &DatasetOptions::gait_phase_per_frame, 0.0, 1.0,
               "walking MakeHuman people: gait phase advance between frames (a cycle is 1)")
+        .Int("difficulty_stride_px", &DatasetOptions::difficulty_stride_px, 0, 64,
+             "labels.csv visible_fraction from noise-free ray casts at every n-th pixel (0: not "
+             "measured)")
         .Text("body_data_dir", &DatasetOptions::body_data_dir,
-              "MakeHuman data folder; empty = the build's copy of data/makehuman (or $CYLHON_MAKEHUMAN_DIR)")
-        .Choice("people", &DatasetOptions::people,
-                {{"train", PeoplePool::kTrain}, {"test", PeoplePool::kTest}, {"all", PeoplePool::kAll}},
-                "which side of the subject-disjoint people split")
+              "MakeHuman data folder; empty = the build's copy of data/makehuman (or "
+              "$CYLHON_MAKEHUMAN_DIR)")
+        .Choice(
+            "people", &DatasetOptions::people,
+            {{"train", PeoplePool::kTrain}, {"test", PeoplePool::kTest}, {"all", PeoplePool::kAll}},
+            "which side of the subject-disjoint people split")
         .Real("test_people_fraction", &DatasetOptions::test_people_fraction, 0.0, 1.0,
               "share of each pose's people held out for the test sets (keep equal across datasets)")
         .Flag("include_reserved", &DatasetOptions::include_reserved,
@@ -135,7 +144,8 @@ bool IsTestPerson(const AssetCatalog& catalog, const AssetEntry& person, double 
   return false;
 }
 
-std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog, const DatasetOptions& options) {
+std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog,
+                                         const DatasetOptions& options) {
   std::vector<const AssetEntry*> pool;
   for (const std::string& pose : SplitComma(options.human_poses)) {
     static const std::set<std::string> kPoses = {"standing", "holding", "sitting", "lying"};
@@ -153,14 +163,16 @@ std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog, const Data
     }
   }
   if (pool.empty()) {
-    throw Error("[dataset] human_poses = '" + options.human_poses +
-                "': empty human pool (people = " + DatasetOptionsBinding().FormatKey(options, "people") +
-                ", include_reserved = " + (options.include_reserved ? "true" : "false") + ")");
+    throw Error(
+        "[dataset] human_poses = '" + options.human_poses +
+        "': empty human pool (people = " + DatasetOptionsBinding().FormatKey(options, "people") +
+        ", include_reserved = " + (options.include_reserved ? "true" : "false") + ")");
   }
   return pool;
 }
 
-std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const DatasetOptions& options) {
+std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog,
+                                          const DatasetOptions& options) {
   std::vector<const AssetEntry*> pool;
   const std::vector<std::string> ids = SplitComma(options.object_ids);
   const std::vector<std::string> excluded_ids = SplitComma(options.exclude_object_ids);
@@ -181,21 +193,25 @@ std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const Dat
   } else {
     for (const AssetEntry* entry : catalog.Select("object")) {
       const double top = entry->elevation_m + entry->height_m;
-      if (std::count(excluded_categories.begin(), excluded_categories.end(), entry->category)) continue;
+      if (std::count(excluded_categories.begin(), excluded_categories.end(), entry->category))
+        continue;
       if (top < options.object_min_height_m || top > options.object_max_height_m) continue;
-      if (entry->elevation_m > 0.05) continue;  // wall-mounted or hanging: not a floor-standing subject
+      if (entry->elevation_m > 0.05)
+        continue;  // wall-mounted or hanging: not a floor-standing subject
       if (!excluded(*entry)) pool.push_back(entry);
     }
   }
   if (pool.empty()) {
-    throw Error("[dataset] object_ids / exclude_object_ids / exclude_categories / object_*_height_m: "
-                "empty object pool");
+    throw Error(
+        "[dataset] object_ids / exclude_object_ids / exclude_categories / object_*_height_m: "
+        "empty object pool");
   }
   return pool;
 }
 
 static std::string PoseLabel(const body::PoseSpec& pose) {
-  return pose.family == body::PoseFamily::kBvh ? "bvh-" + pose.bvh : body::PoseFamilyName(pose.family);
+  return pose.family == body::PoseFamily::kBvh ? "bvh-" + pose.bvh
+                                               : body::PoseFamilyName(pose.family);
 }
 
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
@@ -217,7 +233,9 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
   }
   size_t makehuman_sessions = 0;
   const size_t family_start =
-      families.empty() ? 0 : StableHash(dataset.split + "/makehuman_families", run_seed) % families.size();
+      families.empty()
+          ? 0
+          : StableHash(dataset.split + "/makehuman_families", run_seed) % families.size();
   const std::string side = dataset.people == PeoplePool::kTrain  ? "train"
                            : dataset.people == PeoplePool::kTest ? "test"
                                                                  : "all";
@@ -247,23 +265,28 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
         // MakeHuman sessions interleaved at exactly makehuman_share (no draw: the Sweet Home 3D
         // sessions keep their own random draws).
         const double share = dataset.makehuman_share;
-        plan.makehuman = !sh3d_people || std::floor((k + 1) * share + 1e-9) > std::floor(k * share + 1e-9);
+        plan.makehuman =
+            !sh3d_people || std::floor((k + 1) * share + 1e-9) > std::floor(k * share + 1e-9);
       }
       const AssetEntry* entry = pool.empty() ? nullptr : pool[static_cast<size_t>(k) % pool.size()];
       if (plan.makehuman) {
         // Every listed family in turn (from a seeded start), so a dataset covers them evenly.
-        const body::PoseFamily family = families[(family_start + makehuman_sessions++) % families.size()];
+        const body::PoseFamily family =
+            families[(family_start + makehuman_sessions++) % families.size()];
         plan.person = People::Subject(side, k);
-        plan.poses = People::SessionPoses(family, std::min(fps, captures - k * fps),
-                                          dataset.gait_phase_per_frame,
-                                          SeedFor(run_seed, dataset.split + "/makehuman_pose/" + plan.name));
+        plan.poses = People::SessionPoses(
+            family, std::min(fps, captures - k * fps), dataset.gait_phase_per_frame,
+            SeedFor(run_seed, dataset.split + "/makehuman_pose/" + plan.name));
       }
       Rng rng(SeedFor(run_seed, dataset.split + "/session/" + plan.name));
       std::uniform_real_distribution<double> unit(0, 1);
-      const auto symmetric = [&](double half_width) { return 1.0 + half_width * (2 * unit(rng) - 1); };
+      const auto symmetric = [&](double half_width) {
+        return 1.0 + half_width * (2 * unit(rng) - 1);
+      };
       const double height_scale = label_class == "human" ? symmetric(scene.height_jitter) : 1.0;
       const double girth_scale = label_class == "human" ? symmetric(scene.girth_jitter) : 1.0;
-      const double r0 = scene.subject_area_radius_m * std::sqrt(unit(rng)), a0 = 2 * M_PI * unit(rng);
+      const double r0 = scene.subject_area_radius_m * std::sqrt(unit(rng)),
+                   a0 = 2 * M_PI * unit(rng);
       double x = r0 * std::cos(a0), y = r0 * std::sin(a0), yaw = 360.0 * unit(rng);
       const double turn_sign = unit(rng) < 0.5 ? -1.0 : 1.0;
       const int frames = std::min(fps, captures - k * fps);
@@ -282,7 +305,8 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
           plan.frames.push_back(Place(*entry, x, y, WrapDeg(yaw), girth_scale, height_scale));
         }
         yaw += turn_sign * scene.turn_deg_per_frame * (0.5 + unit(rng));
-        const double step = scene.step_m_per_frame * (0.5 + unit(rng)), heading = 2 * M_PI * unit(rng);
+        const double step = scene.step_m_per_frame * (0.5 + unit(rng)),
+                     heading = 2 * M_PI * unit(rng);
         x += step * std::cos(heading);
         y += step * std::sin(heading);
         const double r = std::hypot(x, y);
@@ -295,14 +319,15 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
         const int count = scene.clutter_min +
                           static_cast<int>(unit(rng) * (scene.clutter_max - scene.clutter_min + 1));
         double subject_radius = 0;
-        for (const Placement& p : plan.frames) subject_radius = std::max(subject_radius, p.radius_m);
+        for (const Placement& p : plan.frames)
+          subject_radius = std::max(subject_radius, p.radius_m);
         std::vector<const AssetEntry*> clutter_pool;
         for (const AssetEntry* object : object_order) {
           if (plan.makehuman || object->id != entry->id) clutter_pool.push_back(object);
         }
-        plan.clutter = PlaceClutter(scene, clutter_pool, count,
-                                    scene.subject_area_radius_m + subject_radius,
-                                    SeedFor(run_seed, dataset.split + "/clutter/" + plan.name));
+        plan.clutter =
+            PlaceClutter(scene, clutter_pool, count, scene.subject_area_radius_m + subject_radius,
+                         SeedFor(run_seed, dataset.split + "/clutter/" + plan.name));
       }
       plans.push_back(std::move(plan));
     }
@@ -328,15 +353,52 @@ std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const st
     label.radius_m = p.radius_m;
     label.height_m = p.height_m;
     label.pose = p.pose;
+    label.visible_fraction = p.visible_fraction;
+    label.nearest_object_m = p.nearest_object_m;
     labels.push_back(label);
   };
   for (const SessionPlan& plan : plans) {
     for (size_t f = 0; f < plan.frames.size(); ++f) {
       row(plan, static_cast<int>(f), plan.label_class, plan.frames[f]);
-      for (const Placement& clutter : plan.clutter) row(plan, static_cast<int>(f), "object", clutter);
+      for (const Placement& clutter : plan.clutter)
+        row(plan, static_cast<int>(f), "object", clutter);
     }
   }
   return labels;
+}
+
+void MeasurePlans(std::vector<SessionPlan>* plans, const SimulateOptions& options,
+                  const AssetSource& assets, const People* people) {
+  const int stride = options.dataset.difficulty_stride_px;
+  if (stride <= 0) return;
+  const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
+  const Mesh room = RoomMesh(options.scene);
+  Progress progress("label difficulty", static_cast<int64_t>(plans->size()));
+  for (SessionPlan& plan : *plans) {
+    for (size_t f = 0; f < plan.frames.size(); ++f) {
+      std::vector<Mesh> person;
+      if (plan.makehuman) person = people->Build(plan.person, plan.poses[f]).meshes;
+      const Scene scene = ComposeScene(options.scene, assets, plan.frames[f], plan.clutter, &room,
+                                       plan.makehuman ? &person : nullptr);
+      std::vector<int> props;  // after the room, the subject and the clutter
+      for (size_t i = 1; i < person.size(); ++i)
+        props.push_back(static_cast<int>(2 + plan.clutter.size() + i - 1));
+      const FrameDifficulty difficulty = MeasureDifficulty(scene, props, kinects, stride);
+      Placement& subject = plan.frames[f];
+      subject.visible_fraction = difficulty.visible_fraction;
+      subject.nearest_object_m = difficulty.nearest_object_m;
+      if (std::isinf(difficulty.nearest_object_m) && !plan.clutter.empty()) {
+        // No surface within the searched 0.5–1 m: a lower bound from the footprints.
+        double gap = std::numeric_limits<double>::infinity();
+        for (const Placement& other : plan.clutter)
+          gap = std::min(gap, std::hypot(other.x_m - subject.x_m, other.y_m - subject.y_m) -
+                                  other.radius_m - subject.radius_m);
+        subject.nearest_object_m = std::max(0.5, gap);
+      }
+    }
+    progress.Tick();
+  }
+  progress.Finish();
 }
 
 namespace {
@@ -371,8 +433,9 @@ struct Writer {
       for (size_t j = 0; j < kinects.size(); ++j) {
         if (j != k) others.push_back(kinects[j]);
       }
-      views.push_back(renderer.Render(kinects[k], others, options.kinect,
-                                      SeedFor(run_seed, sample + "/kinect" + std::to_string(k + 1))));
+      views.push_back(
+          renderer.Render(kinects[k], others, options.kinect,
+                          SeedFor(run_seed, sample + "/kinect" + std::to_string(k + 1))));
     }
     return views;
   }
@@ -431,13 +494,14 @@ struct Writer {
                                         static_cast<float>(target.radius_m),
                                         std::max(4, target.segments / 2), target.segments));
       scene.subject_mesh = 1;
-      const std::vector<KinectView> views = RenderAll(scene, "calibration_target/" + std::to_string(m));
+      const std::vector<KinectView> views =
+          RenderAll(scene, "calibration_target/" + std::to_string(m));
       for (size_t k = 0; k < views.size(); ++k) {
         frames[k].push_back({views[k].depth_mm, views[k].rgb, static_cast<uint64_t>(m) * 33333});
       }
       char line[160];
-      std::snprintf(line, sizeof(line), "%zu,%.6f,%.6f,%.6f,%.6f\n", m, centres[m].x(), centres[m].y(),
-                    centres[m].z(), target.radius_m);
+      std::snprintf(line, sizeof(line), "%zu,%.6f,%.6f,%.6f,%.6f\n", m, centres[m].x(),
+                    centres[m].y(), centres[m].z(), target.radius_m);
       csv += line;
     }
     for (size_t k = 0; k < kinects.size(); ++k) {
@@ -466,11 +530,12 @@ void WriteMetadata(const SimulateOptions& options, const std::string& recording,
   WriteLabels(recording + "/labels.csv", LabelsOf(plans, options.dataset.split));
   WriteCalibration(recording + "/ground_truth.yml",
                    CalibrationOf(kinects, "simulator ground truth; " + provenance));
-  WriteCalibration(recording + "/calibration_initial.yml",
-                   CalibrationOf(PerturbedKinects(kinects, options.platform, run_seed),
-                                 "coarse initial calibration (ground truth perturbed by " +
-                                     std::to_string(options.platform.rotation_error_deg) + " deg, " +
-                                     std::to_string(options.platform.translation_error_m) + " m)"));
+  WriteCalibration(
+      recording + "/calibration_initial.yml",
+      CalibrationOf(PerturbedKinects(kinects, options.platform, run_seed),
+                    "coarse initial calibration (ground truth perturbed by " +
+                        std::to_string(options.platform.rotation_error_deg) + " deg, " +
+                        std::to_string(options.platform.translation_error_m) + " m)"));
 }
 
 }  // namespace
@@ -479,14 +544,15 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
               const Shard& shard, const std::string& provenance) {
   // Everything a user can get wrong is checked before any rendering.
   const std::shared_ptr<AssetSource> assets =
-      options.dataset.generated_assets
-          ? AssetSource::Generated()
-          : AssetSource::FromCache(options.dataset.asset_cache.empty() ? DefaultAssetCache()
-                                                                       : options.dataset.asset_cache);
+      options.dataset.generated_assets ? AssetSource::Generated()
+                                       : AssetSource::FromCache(options.dataset.asset_cache.empty()
+                                                                    ? DefaultAssetCache()
+                                                                    : options.dataset.asset_cache);
   std::shared_ptr<const People> people;
   if (options.dataset.human_captures > 0 && options.dataset.people_source != PeopleSource::kSh3d)
     people = People::Load(options.dataset.body_data_dir);
-  const std::vector<SessionPlan> plans = PlanSessions(options, assets->catalog(), run_seed, people.get());
+  std::vector<SessionPlan> plans = PlanSessions(options, assets->catalog(), run_seed, people.get());
+  MeasurePlans(&plans, options, *assets, people.get());
   const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
   if (options.calibration_target.enabled) {
     CalibrationTargetCentres(options.calibration_target, kinects, options.kinect, run_seed);
@@ -498,7 +564,8 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
   std::string recording = out_dir;
   if (whole) {
     if (fs::exists(out_dir)) {
-      throw Error(out_dir + ": already exists (expected a new folder; remove it or choose another --out)");
+      throw Error(out_dir +
+                  ": already exists (expected a new folder; remove it or choose another --out)");
     }
     recording = out_dir + ".tmp." + pid;
     fs::remove_all(recording);
@@ -510,7 +577,8 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
     }
     std::vector<size_t> owned;
     for (size_t i = 0; i < plans.size(); ++i) {
-      if (shard.Owns(i) && !fs::is_directory(recording + "/sessions/" + plans[i].name)) owned.push_back(i);
+      if (shard.Owns(i) && !fs::is_directory(recording + "/sessions/" + plans[i].name))
+        owned.push_back(i);
     }
     Progress progress("simulate " + options.dataset.name, static_cast<int64_t>(owned.size()));
     for (size_t i : owned) {

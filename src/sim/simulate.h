@@ -38,6 +38,7 @@ struct DatasetOptions {
       "leaning, bvh";
   double gait_phase_per_frame = 0.15;    // walking MakeHuman people: gait phase advance per frame
   std::string body_data_dir;             // MakeHuman data folder; empty = the build's copy of data/makehuman
+  int difficulty_stride_px = 8;          // labels' visible_fraction from every n-th pixel; 0: not measured
   PeoplePool people = PeoplePool::kTrain;  // train | test | all: the subject-disjoint people split
   double test_people_fraction = 0.3;     // share of each pose's people held out for the test sets
   bool include_reserved = false;         // also use the reserved (unseen-library) people
@@ -86,6 +87,11 @@ std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog, const Dat
 /// sessions need the body model (`people`; null: loaded from [dataset] body_data_dir).
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
                                       uint64_t run_seed, const People* people = nullptr);
+
+/// \brief Fills each subject placement's visible_fraction and nearest_object_m (sim/difficulty.h):
+/// the planned scenes ray-cast at 1/stride resolution.
+void MeasurePlans(std::vector<SessionPlan>* plans, const SimulateOptions& options,
+                  const AssetSource& assets, const People* people);
 
 /// \brief labels.csv rows of the plans: the subject of each frame, then each clutter object.
 std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const std::string& split);
