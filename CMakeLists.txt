@@ -51,24 +51,31 @@ find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# ---- vendored data (data/, each folder with its licence and provenance) ----
-# The CC0 MakeHuman subset is one deterministic .tar.xz; it is unpacked into the build tree whenever
-# the archive changes, and its path is the body model's default data folder.
-set(CYLHON_MAKEHUMAN_ARCHIVE ${CMAKE_SOURCE_DIR}/data/makehuman/makehuman.tar.xz)
-set(CYLHON_MAKEHUMAN_DIR ${CMAKE_BINARY_DIR}/data/makehuman)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CYLHON_MAKEHUMAN_ARCHIVE})
-file(SHA256 ${CYLHON_MAKEHUMAN_ARCHIVE} cylhon_makehuman_sha)
-if(NOT EXISTS ${CYLHON_MAKEHUMAN_DIR}/.sha256)
-  set(cylhon_makehuman_old "")
-else()
-  file(READ ${CYLHON_MAKEHUMAN_DIR}/.sha256 cylhon_makehuman_old)
-endif()
-if(NOT cylhon_makehuman_old STREQUAL cylhon_makehuman_sha)
-  message(STATUS "Unpacking data/makehuman/makehuman.tar.xz into ${CYLHON_MAKEHUMAN_DIR}")
-  file(REMOVE_RECURSE ${CYLHON_MAKEHUMAN_DIR})
-  file(ARCHIVE_EXTRACT INPUT ${CYLHON_MAKEHUMAN_ARCHIVE} DESTINATION ${CYLHON_MAKEHUMAN_DIR})
-  file(WRITE ${CYLHON_MAKEHUMAN_DIR}/.sha256 ${cylhon_makehuman_sha})
-endif()
+# ---- vendored data (data/, each folder with its licence and PROVENANCE.md) ----
+# Read in place from the source tree (CYLHON_DATA_DIR), except the archives, unpacked into the build
+# tree (CYLHON_BUILD_DATA_DIR). An archive under data/ is unpacked into the build tree at configure time, again whenever it changes
+# (its SHA-256 is kept beside the unpacked files).
+function(cylhon_unpack archive destination)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${archive})
+  file(SHA256 ${archive} sha)
+  set(unpacked_sha "")
+  if(EXISTS ${destination}/.sha256)
+    file(READ ${destination}/.sha256 unpacked_sha)
+  endif()
+  if(NOT unpacked_sha STREQUAL sha)
+    message(STATUS "Unpacking ${archive} into ${destination}")
+    file(REMOVE_RECURSE ${destination})
+    file(ARCHIVE_EXTRACT INPUT ${archive} DESTINATION ${destination})
+    file(WRITE ${destination}/.sha256 ${sha})
+  endif()
+endfunction()
+set(CYLHON_DATA_DIR ${CMAKE_SOURCE_DIR}/data)
+set(CYLHON_BUILD_DATA_DIR ${CMAKE_BINARY_DIR}/data)
+# The CC0 MakeHuman subset: the body model's default data folder.
+set(CYLHON_MAKEHUMAN_DIR ${CYLHON_BUILD_DATA_DIR}/makehuman)
+cylhon_unpack(${CYLHON_DATA_DIR}/makehuman/makehuman.tar.xz ${CYLHON_MAKEHUMAN_DIR})
+# OpenNI2's recorder sample and its raw frames (the ONI tests).
+cylhon_unpack(${CYLHON_DATA_DIR}/oni/oni_reference.tar.xz ${CYLHON_BUILD_DATA_DIR}/oni)
 
 add_library(cylhon_deps_hdf5 INTERFACE)
 target_include_directories(cylhon_deps_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
@@ -94,26 +101,6 @@ add_custom_target(cylhon_git_commit
   COMMENT "git commit -> version.cpp")
 
 set(CYLHON_WARNINGS -Wall -Wextra)
-# The reference data vendored in data/ (each folder with its licence and PROVENANCE.md): read in
-# place from the source tree, except data/oni/oni_reference.tar.xz, unpacked into the build tree
-# (CYLHON_BUILD_DATA_DIR) at configure time whenever the archive changes.
-set(CYLHON_DATA_DIR ${CMAKE_SOURCE_DIR}/data)
-set(CYLHON_BUILD_DATA_DIR ${CMAKE_BINARY_DIR}/data)
-set(cylhon_oni_archive ${CYLHON_DATA_DIR}/oni/oni_reference.tar.xz)
-set(cylhon_oni_dir ${CYLHON_BUILD_DATA_DIR}/oni)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cylhon_oni_archive})
-file(SHA256 ${cylhon_oni_archive} cylhon_oni_sha)
-set(cylhon_oni_old "")
-if(EXISTS ${cylhon_oni_dir}/.sha256)
-  file(READ ${cylhon_oni_dir}/.sha256 cylhon_oni_old)
-endif()
-if(NOT cylhon_oni_old STREQUAL cylhon_oni_sha)
-  message(STATUS "Unpacking data/oni/oni_reference.tar.xz into ${cylhon_oni_dir}")
-  file(REMOVE_RECURSE ${cylhon_oni_dir})
-  file(ARCHIVE_EXTRACT INPUT ${cylhon_oni_archive} DESTINATION ${cylhon_oni_dir})
-  file(WRITE ${cylhon_oni_dir}/.sha256 ${cylhon_oni_sha})
-endif()
-
 # One static library per stage folder under src/ (every .cpp in it).
 function(cylhon_stage name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)

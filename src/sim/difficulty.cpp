@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 
+#include "core/closest_point.h"
+
 namespace cylhon {
 namespace {
 
@@ -22,29 +24,6 @@ int64_t SubjectPixels(const Scene& scene, int target, const std::vector<KinectPo
     pixels += std::count(view.mesh_index.begin(), view.mesh_index.end(), target);
   }
   return pixels;
-}
-
-double PointTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                     const Eigen::Vector3f& c) {
-  // Closest point on a triangle (Ericson, Real-Time Collision Detection §5.1.5).
-  const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
-  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Eigen::Vector3f bp = p - b;
-  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const float vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Eigen::Vector3f cp = p - c;
-  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const float vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const float va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const float denominator = 1.0f / (va + vb + vc);
-  return (p - (a + ab * (vb * denominator) + ac * (vc * denominator))).norm();
 }
 
 /// Smallest distance from the subject's vertices to the clutter meshes' triangles, searched in 0.5
@@ -83,9 +62,9 @@ double NearestObject(const Scene& scene, const std::vector<int>& clutter) {
           for (const auto& [m, t] : it->second) {
             const Mesh& mesh = scene.meshes[m];
             const auto& tri = mesh.triangles[t];
-            nearest =
-                std::min(nearest, PointTriangle(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
-                                                mesh.vertices[tri[2]]));
+            nearest = std::min<double>(nearest, PointTriangleDistance<float>(
+                                                    p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                                    mesh.vertices[tri[2]]));
           }
         }
   }

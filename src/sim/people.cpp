@@ -5,7 +5,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <sstream>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -94,16 +93,12 @@ PersonMeshes People::Build(const body::Subject& subject, const body::PoseSpec& p
   return person;
 }
 
-std::vector<body::PoseFamily> ParsePoseFamilies(const std::string& list, const std::string& key) {
+std::vector<body::PoseFamily> ParsePoseFamilies(const std::vector<std::string>& names,
+                                                const std::string& key) {
   std::vector<body::PoseFamily> families;
-  std::stringstream stream(list);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    const size_t begin = item.find_first_not_of(" \t");
-    if (begin == std::string::npos) continue;
-    item = item.substr(begin, item.find_last_not_of(" \t") - begin + 1);
+  for (const std::string& name : names) {
     try {
-      const body::PoseFamily family = body::ParsePoseFamily(item);
+      const body::PoseFamily family = body::ParsePoseFamily(name);
       if (family == body::PoseFamily::kRest)
         throw Error("'rest' is not a pose of a person in a room");
       families.push_back(family);

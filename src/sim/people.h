@@ -44,8 +44,9 @@ class People {
   std::shared_ptr<const body::BodyModel> model_;
 };
 
-/// \brief "standing, walking, bvh" -> families; throws cylhon::Error naming `key` on an unknown
-/// one.
-std::vector<body::PoseFamily> ParsePoseFamilies(const std::string& list, const std::string& key);
+/// \brief {"standing", "walking", "bvh"} -> families; throws cylhon::Error naming `key` on an unknown
+/// one or an empty list.
+std::vector<body::PoseFamily> ParsePoseFamilies(const std::vector<std::string>& names,
+                                               const std::string& key);
 
 }  // namespace cylhon

@@ -225,7 +225,7 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
   std::vector<body::PoseFamily> families;
   std::shared_ptr<const People> loaded;
   if (dataset.human_captures > 0 && makehuman_people) {
-    families = ParsePoseFamilies(dataset.makehuman_poses, "[dataset] makehuman_poses");
+    families = ParsePoseFamilies(SplitComma(dataset.makehuman_poses), "[dataset] makehuman_poses");
     if (people == nullptr) {
       loaded = People::Load(dataset.body_data_dir);
       people = loaded.get();

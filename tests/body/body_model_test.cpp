@@ -12,6 +12,7 @@
 #include "body/body.h"
 #include "body/body_impl.h"
 #include "body/pose_generator.h"
+#include "core/closest_point.h"
 
 namespace cylhon::body {
 namespace {
@@ -273,29 +274,6 @@ TEST(PoseGenerator, HandsStayOutOfTheTorso) {
   }
 }
 
-/// Distance from a point to a triangle (Ericson, Real-Time Collision Detection §5.1.5).
-double PointTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                     const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double denominator = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denominator) + ac * (vc * denominator))).norm();
-}
-
 TEST(Garments, FittedVerticesLieNearTheUnposedBody) {
   const auto& impl = Model().impl();
   const char* suits[] = {"female_casualsuit01", "female_casualsuit02", "female_elegantsuit01",
@@ -347,9 +325,10 @@ TEST(Garments, FittedVerticesLieNearTheUnposedBody) {
           const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
           if (it == grid.end()) continue;
           for (int t : it->second)
-            best = std::min(best, PointTriangle(p, body[triangles[t][0]].cast<double>(),
-                                                body[triangles[t][1]].cast<double>(),
-                                                body[triangles[t][2]].cast<double>()));
+            best = std::min(best,
+                            PointTriangleDistance<double>(p, body[triangles[t][0]].cast<double>(),
+                                                          body[triangles[t][1]].cast<double>(),
+                                                          body[triangles[t][2]].cast<double>()));
         }
     return best;
   };
