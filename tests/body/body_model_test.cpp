@@ -284,53 +284,56 @@ TEST(Garments, FittedVerticesLieNearTheUnposedBody) {
   const std::vector<Eigen::Vector3f> body = impl.Morph(BodyShape());
   // The body surface, bucketed by 0.3 dm cells (a garment vertex within 0.3 dm has its nearest
   // triangle within one cell's reach of its own cell).
-  const double cell = 1.0;
-  std::map<std::array<int, 3>, std::vector<int>> grid;
-  auto key = [&](const Eigen::Vector3d& p) {
-    return std::array<int, 3>{static_cast<int>(std::floor(p.x() / cell)),
-                              static_cast<int>(std::floor(p.y() / cell)),
-                              static_cast<int>(std::floor(p.z() / cell))};
-  };
-  std::vector<std::array<int, 3>> triangles;
   // The surface garments are fitted to: the body, and the tights and skirt helpers that suits and
   // skirts reference (MakeHuman's clothing layers over the body).
-  std::vector<char> surface(impl.base.quads.size(), 0);
+  std::vector<std::array<Eigen::Vector3f, 3>> triangles;
   for (size_t q = 0; q < impl.base.quads.size(); ++q) {
     const int group = impl.base.quad_group[q];
     const std::string name = group >= 0 ? impl.base.groups[group] : "";
-    surface[q] = name == "body" || name == "helper-tights" || name == "helper-skirt";
-  }
-  for (size_t q = 0; q < impl.base.quads.size(); ++q) {
-    if (!surface[q]) continue;
+    if (name != "body" && name != "helper-tights" && name != "helper-skirt") continue;
     const auto& quad = impl.base.quads[q];
-    for (const auto& triangle : {std::array<int, 3>{quad[0], quad[1], quad[2]},
-                                 std::array<int, 3>{quad[0], quad[2], quad[3]}}) {
-      Eigen::Vector3d low = body[triangle[0]].cast<double>(), high = low;
-      for (int v : triangle)
-        low = low.cwiseMin(body[v].cast<double>()), high = high.cwiseMax(body[v].cast<double>());
-      const auto a = key(low), b = key(high);
-      for (int x = a[0]; x <= b[0]; ++x)
-        for (int y = a[1]; y <= b[1]; ++y)
-          for (int z = a[2]; z <= b[2]; ++z)
-            grid[{x, y, z}].push_back(static_cast<int>(triangles.size()));
-      triangles.push_back(triangle);
-    }
+    triangles.push_back({body[quad[0]], body[quad[1]], body[quad[2]]});
+    triangles.push_back({body[quad[0]], body[quad[2]], body[quad[3]]});
   }
-  auto distance = [&](const Eigen::Vector3d& p) {
-    double best = std::numeric_limits<double>::infinity();
-    const auto k = key(p);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it == grid.end()) continue;
-          for (int t : it->second)
-            best = std::min(best,
-                            PointTriangleDistance<double>(p, body[triangles[t][0]].cast<double>(),
-                                                          body[triangles[t][1]].cast<double>(),
-                                                          body[triangles[t][2]].cast<double>()));
-        }
-    return best;
+  // A dense grid of 0.35 dm cells over the body: each triangle in every cell its box touches.
+  const float cell = 0.35f;
+  Eigen::Vector3f origin = body[0], far_corner = body[0];
+  for (const auto& v : body) origin = origin.cwiseMin(v), far_corner = far_corner.cwiseMax(v);
+  origin -= Eigen::Vector3f::Constant(3 * cell);
+  const Eigen::Vector3i size =
+      ((far_corner - origin) / cell).cast<int>() + Eigen::Vector3i::Constant(4);
+  std::vector<std::vector<int>> grid(static_cast<size_t>(size.prod()));
+  auto cell_of = [&](const Eigen::Vector3f& p) {
+    return ((p - origin) / cell).array().floor().cast<int>().matrix().eval();
+  };
+  auto index = [&](const Eigen::Vector3i& c) {
+    return (static_cast<size_t>(c.z()) * size.y() + c.y()) * size.x() + c.x();
+  };
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const auto& tri = triangles[t];
+    const Eigen::Vector3i a = cell_of(tri[0].cwiseMin(tri[1]).cwiseMin(tri[2]));
+    const Eigen::Vector3i b = cell_of(tri[0].cwiseMax(tri[1]).cwiseMax(tri[2]));
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y)
+        for (int x = a.x(); x <= b.x(); ++x) grid[index({x, y, z})].push_back(static_cast<int>(t));
+  }
+  // Distance to the surface: the cells within `ring` of the point's cell hold every triangle nearer
+  // than ring·cell; search one ring (0.35 dm, beyond the 3 cm of interest) and two when needed.
+  auto distance = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3i c = cell_of(p);
+    float best = std::numeric_limits<float>::infinity();
+    for (int ring = 1; ring <= 2 && best > (ring - 1) * cell; ++ring) {
+      for (int dz = -ring; dz <= ring; ++dz)
+        for (int dy = -ring; dy <= ring; ++dy)
+          for (int dx = -ring; dx <= ring; ++dx) {
+            const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+            if ((n.array() < 0).any() || (n.array() >= size.array()).any()) continue;
+            for (int t : grid[index(n)])
+              best = std::min(best, PointTriangleDistance<float>(p, triangles[t][0],
+                                                                 triangles[t][1], triangles[t][2]));
+          }
+    }
+    return best <= 2 * cell ? best : std::numeric_limits<float>::infinity();  // dm
   };
   std::vector<const char*> garments(std::begin(suits), std::end(suits));
   garments.insert(garments.end(), std::begin(shoes), std::end(shoes));
@@ -338,7 +341,7 @@ TEST(Garments, FittedVerticesLieNearTheUnposedBody) {
     const auto cloth = impl.ClothOf("clothes", folder);
     const auto fitted = BodyModel::Impl::Fit(*cloth, body);
     std::vector<double> distances;
-    for (const auto& v : fitted) distances.push_back(distance(v.cast<double>()) * 10.0);  // cm
+    for (const auto& v : fitted) distances.push_back(distance(v) * 10.0);  // cm
     std::sort(distances.begin(), distances.end());
     const double median = distances[distances.size() / 2];
     const double p90 = distances[distances.size() * 9 / 10], worst = distances.back();
