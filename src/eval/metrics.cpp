@@ -15,7 +15,8 @@ double Ratio(int64_t numerator, int64_t denominator) {
   return denominator == 0 ? 0.0 : static_cast<double>(numerator) / static_cast<double>(denominator);
 }
 
-// The q-quantile of sorted values, linearly interpolated between order statistics.
+}  // namespace
+
 double Quantile(const std::vector<double>& sorted, double q) {
   CYLHON_CHECK(!sorted.empty());
   const double position = q * static_cast<double>(sorted.size() - 1);
@@ -24,8 +25,6 @@ double Quantile(const std::vector<double>& sorted, double q) {
   const double fraction = position - static_cast<double>(below);
   return sorted[below] + fraction * (sorted[above] - sorted[below]);
 }
-
-}  // namespace
 
 double Confusion::Precision() const {
   return Ratio(true_positives, true_positives + false_positives);

@@ -51,6 +51,9 @@ std::vector<RocPoint> RocCurve(const std::vector<double>& scores,
 /// there are no positives or no negatives.
 double Auc(const std::vector<double>& scores, const std::vector<bool>& is_human);
 
+/// \brief The q-quantile (0..1) of sorted values, linearly interpolated between order statistics.
+double Quantile(const std::vector<double>& sorted, double q);
+
 /// \brief A point estimate with a bootstrap percentile interval.
 struct Interval {
   double value = 0.0;  // the statistic on the full sample
