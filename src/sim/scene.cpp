@@ -26,7 +26,8 @@ const OptionsBinding<SceneOptions>& SceneOptionsBinding() {
               "subject height scale drawn in [1 - h, 1 + h]")
         .Real("girth_jitter", &SceneOptions::girth_jitter, 0.0, 0.5,
               "subject girth scale drawn in [1 - g, 1 + g]")
-        .Int("clutter_min", &SceneOptions::clutter_min, 0, 100, "fewest clutter objects per session")
+        .Int("clutter_min", &SceneOptions::clutter_min, 0, 100,
+             "fewest clutter objects per session")
         .Int("clutter_max", &SceneOptions::clutter_max, 0, 100, "most clutter objects per session")
         .Real("clutter_area_radius_m", &SceneOptions::clutter_area_radius_m, 0.0, 20.0,
               "clutter lies within this distance of the centre (m)")
@@ -34,9 +35,18 @@ const OptionsBinding<SceneOptions>& SceneOptionsBinding() {
               "gap between footprints (m)")
         .Real("clutter_max_radius_m", &SceneOptions::clutter_max_radius_m, 0.05, 5.0,
               "largest footprint radius of a clutter asset (m)")
+        .Int("adjacent_clutter", &SceneOptions::adjacent_clutter, 0, 100,
+             "of the clutter, this many stand right beside the subject's area (furniture near "
+             "people)")
+        .Real("adjacent_gap_min_m", &SceneOptions::adjacent_gap_min_m, 0.0, 5.0,
+              "adjacent clutter: smallest gap between its footprint and the subject's area (m)")
+        .Real("adjacent_gap_max_m", &SceneOptions::adjacent_gap_max_m, 0.0, 5.0,
+              "adjacent clutter: largest gap (m)")
         .Check([](const SceneOptions& o) {
-          return o.clutter_min > o.clutter_max ? std::string("clutter_min exceeds clutter_max")
-                                               : std::string();
+          if (o.clutter_min > o.clutter_max) return std::string("clutter_min exceeds clutter_max");
+          if (o.adjacent_gap_min_m > o.adjacent_gap_max_m)
+            return std::string("adjacent_gap_min_m exceeds adjacent_gap_max_m");
+          return std::string();
         });
     return b;
   }();
@@ -129,7 +139,8 @@ Placement Place(const AssetEntry& entry, double x_m, double y_m, double yaw_deg,
 }
 
 Mesh RoomMesh(const SceneOptions& options) {
-  return MakeRoom(static_cast<float>(options.room_width_m), static_cast<float>(options.room_depth_m),
+  return MakeRoom(static_cast<float>(options.room_width_m),
+                  static_cast<float>(options.room_depth_m),
                   static_cast<float>(options.room_height_m));
 }
 
@@ -139,7 +150,8 @@ Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const
   Scene scene;
   scene.meshes.push_back(room != nullptr ? *room : RoomMesh(options));
   const auto add = [&](const Placement& placement, const Mesh* prebuilt) {
-    Mesh mesh = prebuilt != nullptr ? *prebuilt : *assets.MeshOf(assets.catalog().Get(placement.asset_id));
+    Mesh mesh =
+        prebuilt != nullptr ? *prebuilt : *assets.MeshOf(assets.catalog().Get(placement.asset_id));
     PlaceMesh(&mesh, placement.yaw_deg, placement.x_m, placement.y_m, placement.girth_scale,
               placement.height_scale);
     scene.meshes.push_back(std::move(mesh));
@@ -167,13 +179,23 @@ std::vector<Placement> PlaceClutter(const SceneOptions& options,
   std::uniform_real_distribution<double> unit(0, 1);
   for (int k = 0; k < count; ++k) {
     const AssetEntry& entry = *small[static_cast<size_t>(unit(rng) * small.size()) % small.size()];
+    // The first adjacent_clutter pieces stand just outside the subject's area (furniture beside a
+    // person, or between the person and a Kinect); the rest anywhere in the clutter area.
+    const bool adjacent = k < options.adjacent_clutter;
     for (int attempt = 0; attempt < 200; ++attempt) {
-      const double r = options.clutter_area_radius_m * std::sqrt(unit(rng));
+      double r = options.clutter_area_radius_m * std::sqrt(unit(rng));
       const double a = 2 * M_PI * unit(rng);
+      if (adjacent) {
+        const double gap = options.adjacent_gap_min_m +
+                           unit(rng) * (options.adjacent_gap_max_m - options.adjacent_gap_min_m);
+        r = keep_out_radius_m + 0.5 * std::max(entry.width_m, entry.depth_m) + gap;
+      }
       const Placement candidate =
           Place(entry, r * std::cos(a), r * std::sin(a), 360.0 * unit(rng), 1.0, 1.0);
       const double centre_distance = std::hypot(candidate.x_m, candidate.y_m);
-      bool free = centre_distance >= keep_out_radius_m + candidate.radius_m + options.clutter_clearance_m;
+      const double clearance =
+          adjacent ? options.adjacent_gap_min_m - 1e-9 : options.clutter_clearance_m;
+      bool free = centre_distance >= keep_out_radius_m + candidate.radius_m + clearance;
       for (const Placement& other : placed) {
         free = free && std::hypot(candidate.x_m - other.x_m, candidate.y_m - other.y_m) >=
                            candidate.radius_m + other.radius_m + options.clutter_clearance_m;

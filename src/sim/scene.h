@@ -1,7 +1,8 @@
-// Scene composition (DESIGN §4.2): the room, one subject near the centre with a random yaw (its frontal
-// direction, since an asset's front faces +x), per-sample body-shape jitter, optional clutter with
-// footprints that overlap neither the subject's area nor each other. Plans are pure functions of the
-// run seed and the session index, so labels are known without rendering and any shard can recompute them.
+// Scene composition (DESIGN §4.2): the room, one subject near the centre with a random yaw (its
+// frontal direction, since an asset's front faces +x), per-sample body-shape jitter, optional
+// clutter with footprints that overlap neither the subject's area nor each other. Plans are pure
+// functions of the run seed and the session index, so labels are known without rendering and any
+// shard can recompute them.
 #pragma once
 
 #include <cmath>
@@ -29,9 +30,14 @@ struct SceneOptions {
   double girth_jitter = 0.0;           // subject girth (x, y) scale drawn in [1 - g, 1 + g]
   int clutter_min = 0;                 // fewest clutter objects per session
   int clutter_max = 0;                 // most clutter objects per session
-  double clutter_area_radius_m = 2.0;  // clutter footprints lie within this distance of the centre (m)
-  double clutter_clearance_m = 0.15;   // gap between footprints (m)
-  double clutter_max_radius_m = 0.6;   // clutter assets with a larger footprint radius are not used (m)
+  double clutter_area_radius_m =
+      2.0;  // clutter footprints lie within this distance of the centre (m)
+  double clutter_clearance_m = 0.15;  // gap between footprints (m)
+  double clutter_max_radius_m =
+      0.6;                   // clutter assets with a larger footprint radius are not used (m)
+  int adjacent_clutter = 0;  // of the clutter, this many stand right beside the subject's area
+  double adjacent_gap_min_m = 0.02;  // gap between their footprint and the subject's area (m) ...
+  double adjacent_gap_max_m = 0.35;  // ... drawn in [min, max]
 };
 const OptionsBinding<SceneOptions>& SceneOptionsBinding();
 
@@ -39,12 +45,13 @@ const OptionsBinding<SceneOptions>& SceneOptionsBinding();
 struct Placement {
   std::string asset_id;
   double x_m = 0, y_m = 0;
-  double yaw_deg = 0;        // = frontal direction (world azimuth about z)
+  double yaw_deg = 0;  // = frontal direction (world azimuth about z)
   double girth_scale = 1, height_scale = 1;
-  double radius_m = 0;       // footprint radius: half the larger horizontal extent
-  double height_m = 0;       // top of the placed asset above the floor
-  std::string pose;          // people: the pose (family) labels.csv reports; objects: ""
-  double visible_fraction = NAN;  // the subject: share the Kinects see (sim/difficulty.h); NaN unmeasured
+  double radius_m = 0;  // footprint radius: half the larger horizontal extent
+  double height_m = 0;  // top of the placed asset above the floor
+  std::string pose;     // people: the pose (family) labels.csv reports; objects: ""
+  double visible_fraction =
+      NAN;  // the subject: share the Kinects see (sim/difficulty.h); NaN unmeasured
   double nearest_object_m = NAN;  // the subject: distance to the nearest clutter object (m)
 };
 
@@ -73,9 +80,9 @@ Placement Place(const AssetEntry& entry, double x_m, double y_m, double yaw_deg,
 /// \brief The room mesh of the options.
 Mesh RoomMesh(const SceneOptions& options);
 
-/// \brief Scene = room (mesh 0), subject (mesh 1, Scene::subject_mesh), then clutter. A subject that
-/// is not a catalogue asset (a MakeHuman person) comes as `subject_meshes` in the asset frame: the
-/// person, then its props (placed like it, after the clutter).
+/// \brief Scene = room (mesh 0), subject (mesh 1, Scene::subject_mesh), then clutter. A subject
+/// that is not a catalogue asset (a MakeHuman person) comes as `subject_meshes` in the asset frame:
+/// the person, then its props (placed like it, after the clutter).
 Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const Placement& subject,
                    const std::vector<Placement>& clutter, const Mesh* room = nullptr,
                    const std::vector<Mesh>* subject_meshes = nullptr);

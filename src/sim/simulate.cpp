@@ -61,6 +61,16 @@ const OptionsBinding<DatasetOptions>& DatasetOptionsBinding() {
         .Int("difficulty_stride_px", &DatasetOptions::difficulty_stride_px, 0, 64,
              "labels.csv visible_fraction from noise-free ray casts at every n-th pixel (0: not "
              "measured)")
+        .Real("visible_fraction_min", &DatasetOptions::visible_fraction_min, 0.0, 1.0,
+              "difficulty filter: keep a human session when every frame's visible_fraction is at "
+              "least this ...")
+        .Real("visible_fraction_max", &DatasetOptions::visible_fraction_max, 0.0, 1.0,
+              "... and at most this, or when an object is nearer than object_within_m")
+        .Real(
+            "object_within_m", &DatasetOptions::object_within_m, 0.0, 10.0,
+            "difficulty filter: an object nearer than this qualifies a frame (0: never on its own)")
+        .Int("max_attempts", &DatasetOptions::max_attempts, 1, 100000,
+             "difficulty filter: plans of one session tried before giving up")
         .Text("body_data_dir", &DatasetOptions::body_data_dir,
               "MakeHuman data folder; empty = the build's copy of data/makehuman (or "
               "$CYLHON_MAKEHUMAN_DIR)")
@@ -215,7 +225,8 @@ static std::string PoseLabel(const body::PoseSpec& pose) {
 }
 
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
-                                      uint64_t run_seed, const People* people) {
+                                      uint64_t run_seed, const People* people,
+                                      const std::function<bool(SessionPlan*)>& accept) {
   const DatasetOptions& dataset = options.dataset;
   const SceneOptions& scene = options.scene;
   const bool sh3d_people = dataset.people_source != PeopleSource::kMakeHuman;
@@ -269,65 +280,80 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
             !sh3d_people || std::floor((k + 1) * share + 1e-9) > std::floor(k * share + 1e-9);
       }
       const AssetEntry* entry = pool.empty() ? nullptr : pool[static_cast<size_t>(k) % pool.size()];
-      if (plan.makehuman) {
-        // Every listed family in turn (from a seeded start), so a dataset covers them evenly.
-        const body::PoseFamily family =
-            families[(family_start + makehuman_sessions++) % families.size()];
-        plan.person = People::Subject(side, k);
-        plan.poses = People::SessionPoses(
-            family, std::min(fps, captures - k * fps), dataset.gait_phase_per_frame,
-            SeedFor(run_seed, dataset.split + "/makehuman_pose/" + plan.name));
-      }
-      Rng rng(SeedFor(run_seed, dataset.split + "/session/" + plan.name));
-      std::uniform_real_distribution<double> unit(0, 1);
-      const auto symmetric = [&](double half_width) {
-        return 1.0 + half_width * (2 * unit(rng) - 1);
-      };
-      const double height_scale = label_class == "human" ? symmetric(scene.height_jitter) : 1.0;
-      const double girth_scale = label_class == "human" ? symmetric(scene.girth_jitter) : 1.0;
-      const double r0 = scene.subject_area_radius_m * std::sqrt(unit(rng)),
-                   a0 = 2 * M_PI * unit(rng);
-      double x = r0 * std::cos(a0), y = r0 * std::sin(a0), yaw = 360.0 * unit(rng);
-      const double turn_sign = unit(rng) < 0.5 ? -1.0 : 1.0;
-      const int frames = std::min(fps, captures - k * fps);
-      for (int f = 0; f < frames; ++f) {
+      // Every listed family in turn (from a seeded start), so a dataset covers them evenly.
+      const body::PoseFamily family =
+          plan.makehuman ? families[(family_start + makehuman_sessions++) % families.size()]
+                         : body::PoseFamily::kRest;
+      if (plan.makehuman) plan.person = People::Subject(side, k);
+      // A session the difficulty filter refuses is planned again (same subject, new draws).
+      const SessionPlan blank = plan;
+      for (int attempt = 0;; ++attempt) {
+        plan = blank;
+        const std::string draws =
+            plan.name + (attempt > 0 ? "/attempt" + std::to_string(attempt) : "");
         if (plan.makehuman) {
-          // Body shape comes from the sliders: no scale jitter on MakeHuman people.
-          const PersonMeshes person = people->Build(plan.person, plan.poses[f]);
-          Placement placement;
-          placement.asset_id = plan.person.id;
-          placement.x_m = x, placement.y_m = y, placement.yaw_deg = WrapDeg(yaw);
-          placement.radius_m = person.radius_m;
-          placement.height_m = person.height_m;
-          placement.pose = PoseLabel(plan.poses[f]);
-          plan.frames.push_back(placement);
-        } else {
-          plan.frames.push_back(Place(*entry, x, y, WrapDeg(yaw), girth_scale, height_scale));
+          plan.poses = People::SessionPoses(
+              family, std::min(fps, captures - k * fps), dataset.gait_phase_per_frame,
+              SeedFor(run_seed, dataset.split + "/makehuman_pose/" + draws));
         }
-        yaw += turn_sign * scene.turn_deg_per_frame * (0.5 + unit(rng));
-        const double step = scene.step_m_per_frame * (0.5 + unit(rng)),
-                     heading = 2 * M_PI * unit(rng);
-        x += step * std::cos(heading);
-        y += step * std::sin(heading);
-        const double r = std::hypot(x, y);
-        if (r > scene.subject_area_radius_m && r > 0) {
-          x *= scene.subject_area_radius_m / r;
-          y *= scene.subject_area_radius_m / r;
+        Rng rng(SeedFor(run_seed, dataset.split + "/session/" + draws));
+        std::uniform_real_distribution<double> unit(0, 1);
+        const auto symmetric = [&](double half_width) {
+          return 1.0 + half_width * (2 * unit(rng) - 1);
+        };
+        const double height_scale = label_class == "human" ? symmetric(scene.height_jitter) : 1.0;
+        const double girth_scale = label_class == "human" ? symmetric(scene.girth_jitter) : 1.0;
+        const double r0 = scene.subject_area_radius_m * std::sqrt(unit(rng)),
+                     a0 = 2 * M_PI * unit(rng);
+        double x = r0 * std::cos(a0), y = r0 * std::sin(a0), yaw = 360.0 * unit(rng);
+        const double turn_sign = unit(rng) < 0.5 ? -1.0 : 1.0;
+        const int frames = std::min(fps, captures - k * fps);
+        for (int f = 0; f < frames; ++f) {
+          if (plan.makehuman) {
+            // Body shape comes from the sliders: no scale jitter on MakeHuman people.
+            const PersonMeshes person = people->Build(plan.person, plan.poses[f]);
+            Placement placement;
+            placement.asset_id = plan.person.id;
+            placement.x_m = x, placement.y_m = y, placement.yaw_deg = WrapDeg(yaw);
+            placement.radius_m = person.radius_m;
+            placement.height_m = person.height_m;
+            placement.pose = PoseLabel(plan.poses[f]);
+            plan.frames.push_back(placement);
+          } else {
+            plan.frames.push_back(Place(*entry, x, y, WrapDeg(yaw), girth_scale, height_scale));
+          }
+          yaw += turn_sign * scene.turn_deg_per_frame * (0.5 + unit(rng));
+          const double step = scene.step_m_per_frame * (0.5 + unit(rng)),
+                       heading = 2 * M_PI * unit(rng);
+          x += step * std::cos(heading);
+          y += step * std::sin(heading);
+          const double r = std::hypot(x, y);
+          if (r > scene.subject_area_radius_m && r > 0) {
+            x *= scene.subject_area_radius_m / r;
+            y *= scene.subject_area_radius_m / r;
+          }
         }
-      }
-      if (scene.clutter_max > 0 && !object_order.empty()) {
-        const int count = scene.clutter_min +
-                          static_cast<int>(unit(rng) * (scene.clutter_max - scene.clutter_min + 1));
-        double subject_radius = 0;
-        for (const Placement& p : plan.frames)
-          subject_radius = std::max(subject_radius, p.radius_m);
-        std::vector<const AssetEntry*> clutter_pool;
-        for (const AssetEntry* object : object_order) {
-          if (plan.makehuman || object->id != entry->id) clutter_pool.push_back(object);
+        if (scene.clutter_max > 0 && !object_order.empty()) {
+          const int count =
+              scene.clutter_min +
+              static_cast<int>(unit(rng) * (scene.clutter_max - scene.clutter_min + 1));
+          double subject_radius = 0;
+          for (const Placement& p : plan.frames)
+            subject_radius = std::max(subject_radius, p.radius_m);
+          std::vector<const AssetEntry*> clutter_pool;
+          for (const AssetEntry* object : object_order) {
+            if (plan.makehuman || object->id != entry->id) clutter_pool.push_back(object);
+          }
+          plan.clutter =
+              PlaceClutter(scene, clutter_pool, count, scene.subject_area_radius_m + subject_radius,
+                           SeedFor(run_seed, dataset.split + "/clutter/" + draws));
         }
-        plan.clutter =
-            PlaceClutter(scene, clutter_pool, count, scene.subject_area_radius_m + subject_radius,
-                         SeedFor(run_seed, dataset.split + "/clutter/" + plan.name));
+        if (!accept || accept(&plan)) break;
+        if (attempt + 1 >= dataset.max_attempts) {
+          throw Error("[dataset] visible_fraction_min/max, object_within_m: no plan of session " +
+                      plan.name + " met the difficulty filter in " +
+                      std::to_string(dataset.max_attempts) + " attempts (max_attempts)");
+        }
       }
       plans.push_back(std::move(plan));
     }
@@ -367,38 +393,44 @@ std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const st
   return labels;
 }
 
-void MeasurePlans(std::vector<SessionPlan>* plans, const SimulateOptions& options,
-                  const AssetSource& assets, const People* people) {
+void MeasureSession(SessionPlan* plan, const SimulateOptions& options, const AssetSource& assets,
+                    const People* people) {
   const int stride = options.dataset.difficulty_stride_px;
   if (stride <= 0) return;
   const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
   const Mesh room = RoomMesh(options.scene);
-  Progress progress("label difficulty", static_cast<int64_t>(plans->size()));
-  for (SessionPlan& plan : *plans) {
-    for (size_t f = 0; f < plan.frames.size(); ++f) {
-      std::vector<Mesh> person;
-      if (plan.makehuman) person = people->Build(plan.person, plan.poses[f]).meshes;
-      const Scene scene = ComposeScene(options.scene, assets, plan.frames[f], plan.clutter, &room,
-                                       plan.makehuman ? &person : nullptr);
-      std::vector<int> props;  // after the room, the subject and the clutter
-      for (size_t i = 1; i < person.size(); ++i)
-        props.push_back(static_cast<int>(2 + plan.clutter.size() + i - 1));
-      const FrameDifficulty difficulty = MeasureDifficulty(scene, props, kinects, stride);
-      Placement& subject = plan.frames[f];
-      subject.visible_fraction = difficulty.visible_fraction;
-      subject.nearest_object_m = difficulty.nearest_object_m;
-      if (std::isinf(difficulty.nearest_object_m) && !plan.clutter.empty()) {
-        // No surface within the searched 0.5–1 m: a lower bound from the footprints.
-        double gap = std::numeric_limits<double>::infinity();
-        for (const Placement& other : plan.clutter)
-          gap = std::min(gap, std::hypot(other.x_m - subject.x_m, other.y_m - subject.y_m) -
-                                  other.radius_m - subject.radius_m);
-        subject.nearest_object_m = std::max(0.5, gap);
-      }
+  for (size_t f = 0; f < plan->frames.size(); ++f) {
+    std::vector<Mesh> person;
+    if (plan->makehuman) person = people->Build(plan->person, plan->poses[f]).meshes;
+    const Scene scene = ComposeScene(options.scene, assets, plan->frames[f], plan->clutter, &room,
+                                     plan->makehuman ? &person : nullptr);
+    std::vector<int> props;  // after the room, the subject and the clutter
+    for (size_t i = 1; i < person.size(); ++i)
+      props.push_back(static_cast<int>(2 + plan->clutter.size() + i - 1));
+    const FrameDifficulty difficulty = MeasureDifficulty(scene, props, kinects, stride);
+    Placement& subject = plan->frames[f];
+    subject.visible_fraction = difficulty.visible_fraction;
+    subject.nearest_object_m = difficulty.nearest_object_m;
+    if (std::isinf(difficulty.nearest_object_m) && !plan->clutter.empty()) {
+      // No surface within the searched 0.5–1 m: a lower bound from the footprints.
+      double gap = std::numeric_limits<double>::infinity();
+      for (const Placement& other : plan->clutter)
+        gap = std::min(gap, std::hypot(other.x_m - subject.x_m, other.y_m - subject.y_m) -
+                                other.radius_m - subject.radius_m);
+      subject.nearest_object_m = std::max(0.5, gap);
     }
-    progress.Tick();
   }
-  progress.Finish();
+}
+
+bool PassesDifficultyFilter(const SessionPlan& plan, const DatasetOptions& options) {
+  if (plan.label_class != "human") return true;
+  for (const Placement& frame : plan.frames) {
+    const bool visible = frame.visible_fraction >= options.visible_fraction_min &&
+                         frame.visible_fraction <= options.visible_fraction_max;
+    const bool near = frame.nearest_object_m < options.object_within_m;
+    if (!visible && !near) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -551,8 +583,25 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
   std::shared_ptr<const People> people;
   if (options.dataset.human_captures > 0 && options.dataset.people_source != PeopleSource::kSh3d)
     people = People::Load(options.dataset.body_data_dir);
-  std::vector<SessionPlan> plans = PlanSessions(options, assets->catalog(), run_seed, people.get());
-  MeasurePlans(&plans, options, *assets, people.get());
+  const DatasetOptions& dataset = options.dataset;
+  const bool filtered = dataset.visible_fraction_min > 0 || dataset.visible_fraction_max < 1 ||
+                        dataset.object_within_m > 0;
+  if (filtered && dataset.difficulty_stride_px <= 0)
+    throw Error(
+        "[dataset] difficulty_stride_px = 0: the difficulty filter (visible_fraction_min/max, "
+        "object_within_m) needs the labels measured");
+  const int fps = dataset.frames_per_session;
+  Progress progress(
+      "plan " + dataset.name + " (label difficulty)",
+      (dataset.human_captures + fps - 1) / fps + (dataset.object_captures + fps - 1) / fps);
+  const std::vector<SessionPlan> plans =
+      PlanSessions(options, assets->catalog(), run_seed, people.get(), [&](SessionPlan* plan) {
+        MeasureSession(plan, options, *assets, people.get());
+        const bool kept = !filtered || PassesDifficultyFilter(*plan, dataset);
+        if (kept) progress.Tick();
+        return kept;
+      });
+  progress.Finish();
   const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
   if (options.calibration_target.enabled) {
     CalibrationTargetCentres(options.calibration_target, kinects, options.kinect, run_seed);

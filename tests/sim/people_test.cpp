@@ -158,3 +158,73 @@ TEST(People, UnknownPoseFamilyIsRefusedNamingTheKey) {
 
 }  // namespace
 }  // namespace cylhon
+
+namespace cylhon {
+namespace {
+
+TEST(DifficultyFilter, AHardSetKeepsOnlyOccludedOrCrowdedFrames) {
+  // KITTI-like "hard": visible 0.4–0.9, or an object within 0.5 m; furniture stands beside people.
+  Config config = Config::Load(std::string(CYLHON_SOURCE_DIR) + "/configs/datasets/tiny.ini");
+  config.Set("dataset.generated_assets=true");
+  config.Set("dataset.object_captures=0");
+  config.Set("dataset.visible_fraction_min=0.4");
+  config.Set("dataset.visible_fraction_max=0.9");
+  config.Set("dataset.object_within_m=0.5");
+  config.Set("scene.clutter_min=2");
+  config.Set("scene.clutter_max=3");
+  config.Set("scene.adjacent_clutter=2");
+  config.Set("scene.subject_area_radius_m=0.1");
+  config.Set("scene.clutter_area_radius_m=1.5");
+  config.Set("platform.width=320");
+  config.Set("platform.height=240");
+  config.Set("platform.focal_px=290");
+  const SimulateOptions options = ParseSimulateOptions(config);
+  const auto assets = AssetSource::Generated();
+  int attempts = 0;
+  const auto plans =
+      PlanSessions(options, assets->catalog(), 5, &ThePeople(), [&](SessionPlan* plan) {
+        ++attempts;
+        MeasureSession(plan, options, *assets, &ThePeople());
+        return PassesDifficultyFilter(*plan, options.dataset);
+      });
+  ASSERT_EQ(plans.size(), 4u);
+  for (const auto& plan : plans)
+    for (const auto& frame : plan.frames) {
+      const bool occluded = frame.visible_fraction >= 0.4 && frame.visible_fraction <= 0.9;
+      EXPECT_TRUE(occluded || frame.nearest_object_m < 0.5)
+          << plan.name << ": visible " << frame.visible_fraction << ", nearest "
+          << frame.nearest_object_m;
+    }
+  EXPECT_GE(attempts, 4);
+  // The same seed plans the same hard set.
+  const auto again =
+      PlanSessions(options, assets->catalog(), 5, &ThePeople(), [&](SessionPlan* plan) {
+        MeasureSession(plan, options, *assets, &ThePeople());
+        return PassesDifficultyFilter(*plan, options.dataset);
+      });
+  for (size_t i = 0; i < plans.size(); ++i) {
+    EXPECT_EQ(plans[i].frames[0].x_m, again[i].frames[0].x_m);
+    EXPECT_EQ(plans[i].frames[0].visible_fraction, again[i].frames[0].visible_fraction);
+  }
+}
+
+TEST(DifficultyFilter, AnImpossibleFilterStopsNamingTheKeys) {
+  Config config = Config::Load(std::string(CYLHON_SOURCE_DIR) + "/configs/datasets/tiny.ini");
+  config.Set("dataset.generated_assets=true");
+  config.Set("dataset.visible_fraction_max=0.01");  // nothing in an empty room is hidden
+  config.Set("dataset.max_attempts=3");
+  const SimulateOptions options = ParseSimulateOptions(config);
+  const auto assets = AssetSource::Generated();
+  try {
+    PlanSessions(options, assets->catalog(), 1, &ThePeople(), [&](SessionPlan* plan) {
+      MeasureSession(plan, options, *assets, &ThePeople());
+      return PassesDifficultyFilter(*plan, options.dataset);
+    });
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_attempts"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cylhon
