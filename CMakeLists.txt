@@ -142,7 +142,7 @@ target_include_directories(cylhon_body SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(cylhon_body PRIVATE CYLHON_MAKEHUMAN_DIR="${CYLHON_MAKEHUMAN_DIR}")
 
 set(CYLHON_STAGES core io body)
-foreach(stage sim calib cpc descriptor classify baselines eval)
+foreach(stage sim calib cpc descriptor classify baselines eval detect)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
   if(stage_sources)
     cylhon_stage(${stage})
@@ -169,6 +169,9 @@ if(TARGET cylhon_classify)
 endif()
 if(TARGET cylhon_baselines)
   target_link_libraries(cylhon_baselines PRIVATE cylhon_deps_pcl ${OpenCV_LIBS})
+endif()
+if(TARGET cylhon_detect)
+  target_link_libraries(cylhon_detect PUBLIC cylhon_cpc cylhon_descriptor)
 endif()
 
 # experiments/ is one more library: one file per paper table/figure.

@@ -163,6 +163,14 @@ void InfoRecording(const std::string& dir) {
       }
     }
   }
+  // labels.csv is optional: a user's own recording (`cylhon import`) has none.
+  if (!fs::is_regular_file(dir + "/labels.csv")) {
+    std::printf(
+        "  labels.csv: none (a recording without ground truth: reconstruct, describe and "
+        "detect run, evaluate cannot score)\n");
+    if (missing) throw Error(dir + ": " + std::to_string(missing) + " recording files are missing");
+    return;
+  }
   const auto labels = ReadLabels(dir + "/labels.csv");
   std::map<std::string, std::map<std::string, int>> counts;
   std::map<std::string, std::set<std::string>> subjects;

@@ -30,8 +30,12 @@ int RunReconstruct(const CommandContext& context) {
   spdlog::info("reconstruct: {} with calibration {}", recording, calibration_path);
   // The recording is identified by its index files (a re-simulation rewrites labels.csv), not by
   // hashing gigabytes of ONI.
-  const std::string inputs_hash = InputsHash(
-      context, {calibration_path, RecordingIniPath(recording), recording + "/labels.csv"});
+  // labels.csv is optional (a user's own recording has none).
+  std::vector<std::string> index_files = {calibration_path, RecordingIniPath(recording)};
+  if (std::filesystem::is_regular_file(recording + "/labels.csv")) {
+    index_files.push_back(recording + "/labels.csv");
+  }
+  const std::string inputs_hash = InputsHash(context, index_files);
   if (OutputUpToDate(context, out_path, inputs_hash)) return 0;
   const Calibration calibration = ReadCalibration(calibration_path);
 

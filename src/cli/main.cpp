@@ -22,11 +22,13 @@ struct Listed {
 const std::vector<Listed> kListed = {
     {"simulate", "write a simulated multi-Kinect recording (ONI + PCD, labels, calibration)", "#3"},
     {"calibrate", "refine every Kinect's extrinsics with Ceres (calibration.yml)", "#4"},
+    {"import", "a recording folder from your own ONI/PCD captures (no labels needed)", "#17"},
     {"reconstruct", "recording -> complete point cloud -> candidates.h5", "#4"},
     {"describe", "candidates.h5 -> cylindrical HON descriptors (descriptors.h5)", "#5"},
     {"train", "descriptors.h5 -> libsvm model", "#6"},
     {"evaluate", "score descriptors with a model; print P/R/F and AUC (scores.h5)", "#6"},
     {"experiment", "run one paper table/figure (or all) into results/NAME", "#6"},
+    {"detect", "where the people are in every frame of a recording (detections.csv)", "#17"},
     {"merge", "join shard stores into one", "#8"},
     {"info", "summarise a recording folder or a cylhon .h5 store", "#2"},
 };

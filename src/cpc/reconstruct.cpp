@@ -151,8 +151,8 @@ double FrameReport::TotalMs() const {
 
 std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& views,
                                              const Calibration& calibration,
-                                             const ReconstructOptions& options,
-                                             FrameReport* report) {
+                                             const ReconstructOptions& options, FrameReport* report,
+                                             OrientedCloud* remaining_out) {
   if (views.size() != calibration.kinects.size()) {
     throw Error("frame: " + std::to_string(views.size()) + " views but the calibration has " +
                 std::to_string(calibration.kinects.size()) + " Kinects");
@@ -195,6 +195,7 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
   const OrientedCloud remaining = RemovePlanes(cpc, options, &stats.planes_removed);
   stats.plane_removal_ms += MsSince(start);
   stats.points_after_planes = remaining.size();
+  if (remaining_out != nullptr) *remaining_out = remaining;
 
   start = Now();
   std::vector<FrameCandidate> candidates;

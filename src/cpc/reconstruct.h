@@ -4,6 +4,7 @@
 // part each Kinect saw — matched to the recording's labels by footprint.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -94,12 +95,15 @@ struct FrameCandidate {
   std::vector<Candidate> views;
 };
 
-/// \brief The whole pipeline on one frame, no disk access: views[i] is Kinect i+1's organized cloud in
-/// its camera frame. Candidates come out unlabelled (label -1, empty sample_id).
+/// \brief The whole pipeline on one frame, no disk access: views[i] is Kinect i+1's organized cloud
+/// in its camera frame. Candidates come out unlabelled (label -1, empty sample_id). When
+/// `remaining` is given it receives the fused cloud after floor/wall removal, before clustering
+/// (world frame; what the dense scan of detect/scan.h works on).
 std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& views,
                                              const Calibration& calibration,
                                              const ReconstructOptions& options,
-                                             FrameReport* report = nullptr);
+                                             FrameReport* report = nullptr,
+                                             OrientedCloud* remaining = nullptr);
 
 /// \brief The same from depth images (back-projected with each Kinect's intrinsics, eq. 3).
 std::vector<FrameCandidate> ReconstructDepthFrame(const std::vector<DepthImage>& depths,
@@ -128,5 +132,20 @@ Rigid3 EstimateFloorAlignment(const std::vector<Eigen::Vector3f>& points_in_worl
 CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& calibration,
                          const ReconstructOptions& options, const Shard& shard = Shard(),
                          const std::string& calibration_name = "calibration");
+
+/// \brief One frame of a recording as organized views (views[k] is Kinect k+1's, camera frame,
+/// readings outside [min_depth_m, max_depth_m] NaN); `back_projection_ms` is the CPU time spent
+/// back-projecting ONI depth (0 for PCD).
+using RecordingFrameSink =
+    std::function<void(const std::string& session, int frame, std::vector<OrganizedView>* views,
+                       double back_projection_ms)>;
+
+/// \brief Reads every frame of every session that `shard` owns (frames numbered across sessions in
+/// order), from ONI when recording.ini has has_oni, else from PCD (frames counted from
+/// kinect1_<frame>.pcd), and hands each to `sink`. labels.csv is not read. Throws cylhon::Error as
+/// Reconstruct does.
+void ForEachRecordingFrame(const std::string& recording_dir, const Calibration& calibration,
+                           const ReconstructOptions& options, const Shard& shard,
+                           const std::string& calibration_name, const RecordingFrameSink& sink);
 
 }  // namespace cylhon

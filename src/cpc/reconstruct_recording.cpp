@@ -1,4 +1,5 @@
 // Reconstruct(): every frame of a recording (DESIGN §4.3) through ReconstructFrame into a CandidateSet.
+#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -81,26 +82,14 @@ std::string FrameSampleId(const std::string& session, int frame) {
 
 }  // namespace
 
-CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& calibration,
-                         const ReconstructOptions& options, const Shard& shard,
-                         const std::string& calibration_name) {
+void ForEachRecordingFrame(const std::string& recording_dir, const Calibration& calibration,
+                           const ReconstructOptions& options, const Shard& shard,
+                           const std::string& calibration_name, const RecordingFrameSink& sink) {
   const RecordingInfo info = ReadRecordingInfo(recording_dir);
   CheckKinectCount(calibration, info.kinect_count, calibration_name);
   if (!info.has_oni && !info.has_pcd) {
     throw Error(RecordingIniPath(recording_dir) + ": neither has_oni nor has_pcd is true");
   }
-  std::map<std::string, std::vector<FrameLabel>> labels_by_sample;
-  const std::string labels_path = recording_dir + "/labels.csv";
-  if (fs::is_regular_file(labels_path)) {
-    for (const FrameLabel& label : ReadLabels(labels_path)) {
-      labels_by_sample[label.SampleId()].push_back(label);
-    }
-  } else {
-    spdlog::warn("{}: no labels; every candidate is a background remnant (label -1)", labels_path);
-  }
-
-  CandidateSet set;
-  FrameSink sink{calibration, options, labels_by_sample, &set, 0, 0, 0, FrameReport()};
   const int kinects = info.kinect_count;
   size_t frame_number = 0;  // across sessions, for the shard
   for (const std::string& session : info.sessions) {
@@ -124,16 +113,21 @@ CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& ca
       }
       for (size_t f = 0; f < frames[0].size(); ++f, ++frame_number) {
         if (!shard.Owns(frame_number)) continue;
-        std::vector<DepthImage> depths(kinects);
+        const std::clock_t start = std::clock();
+        std::vector<OrganizedView> views;
+        views.reserve(kinects);
         for (int k = 0; k < kinects; ++k) {
-          depths[k].width = calibration.kinects[k].intrinsics.width;
-          depths[k].height = calibration.kinects[k].intrinsics.height;
-          depths[k].depth_mm = std::move(frames[k][f].depth_mm);
+          DepthImage depth;
+          depth.width = calibration.kinects[k].intrinsics.width;
+          depth.height = calibration.kinects[k].intrinsics.height;
+          depth.depth_mm = std::move(frames[k][f].depth_mm);
           frames[k][f].rgb.clear();
+          views.push_back(BackProjectDepth(depth, calibration.kinects[k].intrinsics,
+                                           options.min_depth_m, options.max_depth_m));
         }
-        FrameReport report;
-        auto candidates = ReconstructDepthFrame(depths, calibration, options, &report);
-        sink.Add(FrameSampleId(session, static_cast<int>(f)), std::move(candidates), report);
+        const double back_projection_ms =
+            1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+        sink(session, static_cast<int>(f), &views, back_projection_ms);
       }
     } else {
       int frame_count = 0;
@@ -158,12 +152,41 @@ CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& ca
             }
           }
         }
-        FrameReport report;
-        auto candidates = ReconstructFrame(views, calibration, options, &report);
-        sink.Add(FrameSampleId(session, f), std::move(candidates), report);
+        sink(session, f, &views, 0.0);
       }
     }
   }
+}
+
+CandidateSet Reconstruct(const std::string& recording_dir, const Calibration& calibration,
+                         const ReconstructOptions& options, const Shard& shard,
+                         const std::string& calibration_name) {
+  const RecordingInfo info = ReadRecordingInfo(recording_dir);
+  CheckKinectCount(calibration, info.kinect_count, calibration_name);
+  if (!info.has_oni && !info.has_pcd) {
+    throw Error(RecordingIniPath(recording_dir) + ": neither has_oni nor has_pcd is true");
+  }
+  // labels.csv is optional: a user's own recording has none (`cylhon import`).
+  std::map<std::string, std::vector<FrameLabel>> labels_by_sample;
+  const std::string labels_path = recording_dir + "/labels.csv";
+  if (fs::is_regular_file(labels_path)) {
+    for (const FrameLabel& label : ReadLabels(labels_path)) {
+      labels_by_sample[label.SampleId()].push_back(label);
+    }
+  } else {
+    spdlog::warn("{}: no labels; every candidate is a background remnant (label -1)", labels_path);
+  }
+
+  CandidateSet set;
+  FrameSink sink{calibration, options, labels_by_sample, &set, 0, 0, 0, FrameReport()};
+  ForEachRecordingFrame(recording_dir, calibration, options, shard, calibration_name,
+                        [&](const std::string& session, int frame,
+                            std::vector<OrganizedView>* views, double back_projection_ms) {
+                          FrameReport report;
+                          auto candidates = ReconstructFrame(*views, calibration, options, &report);
+                          report.back_projection_ms += back_projection_ms;
+                          sink.Add(FrameSampleId(session, frame), std::move(candidates), report);
+                        });
   spdlog::info(
       "reconstruct: {} frames (shard {}), {} candidate clouds; {} of {} labelled frames with one "
       "matched candidate per label; stage totals (ms): back-projection {:.0f}, normals {:.0f}, fusion "

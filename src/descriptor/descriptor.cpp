@@ -162,7 +162,15 @@ void CylHon::Prepare(const std::vector<Eigen::Vector3f>& points_in_world,
                      const std::vector<Eigen::Vector3f>& normals_in_world,
                      PreparedCloud* cloud) const {
   CYLHON_CHECK(points_in_world.size() == normals_in_world.size());
-  cloud->axis_xy = CylinderAxisXY(points_in_world, normals_in_world);
+  PrepareAt(points_in_world, normals_in_world, CylinderAxisXY(points_in_world, normals_in_world),
+            cloud);
+}
+
+void CylHon::PrepareAt(const std::vector<Eigen::Vector3f>& points_in_world,
+                       const std::vector<Eigen::Vector3f>& normals_in_world,
+                       const Eigen::Vector2d& axis_xy, PreparedCloud* cloud) const {
+  CYLHON_CHECK(points_in_world.size() == normals_in_world.size());
+  cloud->axis_xy = axis_xy;
   cloud->points_inside = cloud->points_outside = cloud->points_invalid = 0;
   const size_t n = points_in_world.size();
   // Sized for every point and trimmed at the end: no reallocation, and a reused cloud keeps its

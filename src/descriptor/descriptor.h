@@ -81,6 +81,11 @@ class CylHon {
   /// \brief The same into `cloud`, reusing its memory (for loops over many candidates).
   void Prepare(const std::vector<Eigen::Vector3f>& points_in_world,
                const std::vector<Eigen::Vector3f>& normals_in_world, PreparedCloud* cloud) const;
+  /// \brief The same with the cylinder's axis at `axis_xy` (world x, y in metres) instead of the
+  /// points' centroid: the dense scan puts the cylinder at each floor-grid cell (detect/scan.h).
+  void PrepareAt(const std::vector<Eigen::Vector3f>& points_in_world,
+                 const std::vector<Eigen::Vector3f>& normals_in_world,
+                 const Eigen::Vector2d& axis_xy, PreparedCloud* cloud) const;
 
   /// \brief eq. 5–8 for the hypothesis `hypothesis_deg`; writes dimension() floats to `descriptor`.
   void Describe(const PreparedCloud& cloud, double hypothesis_deg, float* descriptor) const;

@@ -14,11 +14,11 @@ using testing::RunCommand;
 
 std::string Cylhon() { return CYLHON_BINARY; }
 
-TEST(Cli, HelpListsAllNineSubcommands) {
+TEST(Cli, HelpListsAllElevenSubcommands) {
   std::string output;
   ASSERT_EQ(RunCommand(Cylhon() + " --help", &output), 0) << output;
-  for (const char* name : {"simulate", "calibrate", "reconstruct", "describe", "train", "evaluate",
-                           "experiment", "merge", "info"}) {
+  for (const char* name : {"simulate", "calibrate", "import", "reconstruct", "describe", "train",
+                           "evaluate", "experiment", "detect", "merge", "info"}) {
     EXPECT_NE(output.find(std::string("  ") + name + " "), std::string::npos) << name << "\n" << output;
   }
   ASSERT_EQ(RunCommand(Cylhon() + " info --help", &output), 0) << output;

@@ -1,0 +1,118 @@
+// cylhon detect --recording DIR --model M --out detections.csv [--method scan|clusters]: where the
+// people are in every frame of a recording, labels.csv or not (detect/detect.h). Refuses a model
+// whose layout file (model.svm.descriptors) differs from the [descriptor] options. Owns [scan].
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "classify/model_descriptors.h"
+#include "classify/svm_model.h"
+#include "cli/command.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "descriptor/describe.h"
+#include "detect/detect.h"
+#include "io/calibration_file.h"
+
+namespace cylhon::cli {
+namespace {
+
+// The model must have been trained on descriptors laid out as [descriptor] says.
+void CheckModelLayout(const SvmModel& model, const std::string& model_path,
+                      const DescriptorOptions& options) {
+  DescriptorSet layout_of;
+  layout_of.dimension = options.dimension();
+  layout_of.attributes = DescriptorAttributes(options);
+  const std::string layout_path = ModelLayoutPath(model_path);
+  if (std::filesystem::exists(layout_path)) {
+    CheckSameLayout(DescriptorLayout(layout_of),
+                    ParseModelLayout(ReadTextFile(layout_path), layout_path),
+                    "the [descriptor] options", layout_path);
+    return;
+  }
+  spdlog::warn("detect: {} has no {} (not written by cylhon train): only the dimension is checked",
+               model_path, layout_path);
+  if (model.max_feature_index() > options.dimension()) {
+    throw Error(model_path + ": uses feature " + std::to_string(model.max_feature_index()) +
+                " but the [descriptor] options give dimension " +
+                std::to_string(options.dimension()));
+  }
+}
+
+int RunDetect(const CommandContext& context) {
+  const std::string recording = RequiredArg(context, "recording");
+  const std::string out_path = RequiredArg(context, "out");
+  if (!context.args.count("model")) {
+    throw UsageError(
+        "cylhon detect: --model is required (no default model ships yet: train one with cylhon "
+        "train)");
+  }
+  const std::string model_path = context.args["model"].as<std::string>();
+  const DetectMethod method = ParseDetectMethod(context.args["method"].as<std::string>());
+  const ReconstructOptions reconstruct = ReconstructOptionsBinding().Parse(context.config);
+  const DescriptorOptions descriptor = DescriptorOptionsBinding().Parse(context.config);
+  const ScanOptions scan = ScanOptionsBinding().Parse(context.config);
+
+  std::string calibration_path;
+  if (context.args.count("calibration")) {
+    calibration_path = context.args["calibration"].as<std::string>();
+  } else if (std::filesystem::is_regular_file(recording + "/calibration.yml")) {
+    calibration_path = recording + "/calibration.yml";
+  } else {
+    calibration_path = recording + "/calibration_initial.yml";
+  }
+  const SvmModel model = SvmModel::Load(model_path);
+  CheckModelLayout(model, model_path, descriptor);
+  const Calibration calibration = ReadCalibration(calibration_path);
+  spdlog::info("detect: {} with calibration {}, model {}, method {}", recording, calibration_path,
+               model_path, DetectMethodName(method));
+
+  DetectStats stats;
+  const std::vector<DetectionRow> rows = DetectInRecording(
+      recording, calibration, calibration_path, reconstruct, descriptor, scan, method,
+      [&model](const float* row, int dimension) { return model.Score(row, dimension); }, Shard(),
+      &stats);
+  EnsureParentDirectory(out_path);
+  WriteTextFileAtomically(out_path, FormatDetectionsCsv(rows));
+  std::printf(
+      "%zu detections in %d frames (%s; %s %zu; CPU: reconstruction %.2f s, describe + "
+      "score %.2f s) -> %s\n",
+      rows.size(), stats.frames, DetectMethodName(method).c_str(),
+      method == DetectMethod::kScan ? "grid cells scored" : "candidates scored",
+      method == DetectMethod::kScan ? stats.scored_cells : stats.candidates,
+      stats.seconds_reconstruct, stats.seconds_score, out_path.c_str());
+  return 0;
+}
+
+const bool kRegistered =
+    RegisterCommand(
+        {"detect",
+         "where the people are in every frame of a recording (detections.csv)",
+         "cylhon detect --recording DIR --model M --out detections.csv "
+         "[--method scan|clusters] [--calibration FILE]\n\n"
+         "detections.csv: session,frame,x_m,y_m,score,facing_deg,method, one row per "
+         "person found\n(x_m, y_m on the floor in the world frame; facing_deg the best "
+         "hypothesis's azimuth);\nonly the header when nobody is found. labels.csv is not "
+         "needed. scan: the cylinder at every\n[scan] grid_step_m cell of the floor, "
+         "non-maximum suppression within nms_radius_m; clusters:\none cylinder per "
+         "Euclidean cluster of the reconstruction. A detection scores at least\n"
+         "scan.min_score. The model's layout file must match [descriptor].",
+         [](po::options_description& options) {
+           options.add_options()("recording", po::value<std::string>(),
+                                 "the recording folder (cylhon import or simulate)")(
+               "model", po::value<std::string>(), "libsvm model from cylhon train")(
+               "out", po::value<std::string>(), "detections.csv to write")(
+               "method", po::value<std::string>()->default_value("scan"),
+               "scan (dense cylinder scan + NMS) or clusters (one cylinder per cluster)")(
+               "calibration", po::value<std::string>(),
+               "calibration file (default: DIR/calibration.yml if it exists, else "
+               "DIR/calibration_initial.yml)");
+         },
+         {},
+         false,
+         RunDetect}) &&
+    RegisterSection(ScanOptionsBinding().spec());
+
+}  // namespace
+}  // namespace cylhon::cli
