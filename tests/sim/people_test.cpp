@@ -113,9 +113,12 @@ TEST(People, TinyDatasetHasMakeHumanPeopleInSeveralPoseFamilies) {
   fs::remove(path);
   std::set<std::string> read_families;
   for (const auto& label : labels) {
-    if (label.label_class == "human") EXPECT_FALSE(label.pose.empty());
+    if (label.label_class == "human") {
+      EXPECT_FALSE(label.pose.empty());
+    } else {
+      EXPECT_TRUE(label.pose.empty());
+    }
     if (label.subject.rfind("mh-", 0) == 0) read_families.insert(label.pose);
-    if (label.label_class == "object") EXPECT_TRUE(label.pose.empty());
   }
   EXPECT_EQ(read_families, families);
 }
