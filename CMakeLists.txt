@@ -227,11 +227,13 @@ foreach(test_source ${test_sources})
   target_link_libraries(${target} PRIVATE ${test_libs} GTest::gtest GTest::gtest_main
                         cylhon_deps_hdf5 cylhon_deps_pcl cylhon_deps_libsvm PkgConfig::OPENNI2
                         ${OpenCV_LIBS})
-  if(test_folder STREQUAL "cli" OR test_folder STREQUAL "integration")
+  if(test_folder STREQUAL "cli" OR test_folder STREQUAL "integration" OR test_folder STREQUAL "faults")
     add_dependencies(${target} cylhon)
   endif()
+  # The folder is a label: tests/faults/ (full disks, killed and racing jobs, damaged and stale
+  # caches) is `faults`, whole-binary tests like integration's.
   set(labels ${test_folder})
-  if(test_folder STREQUAL "integration")
+  if(test_folder STREQUAL "integration" OR test_folder STREQUAL "faults")
     list(APPEND labels integration)
   else()
     list(APPEND labels unit)

@@ -1,11 +1,12 @@
 #include "experiments/pipeline.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,6 +22,7 @@
 #include "core/version.h"
 #include "descriptor/describe.h"
 #include "eval/metrics.h"
+#include "experiments/cache_entry.h"
 
 #ifndef CYLHON_SOURCE_DIR
 #define CYLHON_SOURCE_DIR "."
@@ -105,12 +107,13 @@ DescriptorSet CachedDescriptors(const ExperimentSetup& setup, const std::string&
   const std::string key = DescriptorOptionsBinding().Format(options) + FileIdentity(candidates_path);
   const std::string path =
       setup.experiment.work_dir + "/descriptors/" + dataset + "-" + Hex(StableHash(key)) + ".h5";
-  if (fs::exists(path)) return ReadDescriptors(path);
+  if (UsableCachedStore(path, key)) return ReadDescriptors(path);
   DescribeStats stats;
   DescriptorSet set =
       DescribeCandidates(LoadCandidatesOnce(candidates_path), options, {}, &stats, candidates_path);
   spdlog::info("describe {}: {}", dataset, stats.Summary());
   set.attributes["candidates"] = candidates_path;
+  set.attributes["cache_key"] = CacheKeyAttribute(key);
   WriteDescriptors(path, set);
   return set;
 }
@@ -132,9 +135,10 @@ SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorS
                                  const std::string& cache_key) {
   SvmOptions svm = setup.svm;
   if (!svm.grid_search) return svm;
-  const std::string path = setup.experiment.work_dir + "/models/" +
-                           Hex(StableHash(cache_key + SvmKey(svm), setup.seed)) + ".grid";
-  if (fs::exists(path)) {
+  const std::string key = cache_key + SvmKey(svm);
+  const std::string path =
+      setup.experiment.work_dir + "/models/" + Hex(StableHash(key, setup.seed)) + ".grid";
+  if (UsableCachedFile(path, key)) {
     std::ifstream file(path);
     if (file >> svm.c >> svm.gamma) {
       svm.grid_search = false;
@@ -149,7 +153,9 @@ SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorS
   std::ostringstream text;
   text.precision(17);
   text << result.c << " " << result.gamma << " " << result.criterion << "\n";
-  WriteTextFileAtomically(path, text.str());
+  const std::string temp_path = CachedFileTempPath(path);
+  WriteTextFileAtomically(temp_path, text.str());
+  CommitCachedFile(temp_path, path, key);
   svm.c = result.c;
   svm.gamma = result.gamma;
   svm.grid_search = false;
@@ -168,14 +174,17 @@ std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const De
                                           const DescriptorSet& test, SvmOptions svm,
                                           const std::string& cache_key) {
   svm.grid_search = false;
-  const std::string path = setup.experiment.work_dir + "/models/" +
-                           Hex(StableHash(cache_key + SvmKey(svm), setup.seed)) + ".svm";
+  const std::string key = cache_key + SvmKey(svm);
+  const std::string path =
+      setup.experiment.work_dir + "/models/" + Hex(StableHash(key, setup.seed)) + ".svm";
   SvmModel model;
-  if (fs::exists(path)) {
+  if (UsableCachedFile(path, key)) {
     model = SvmModel::Load(path);
   } else {
     model = SvmModel::Train(train, TrainingRows(train), SvmTrainParams::From(svm), setup.seed);
-    model.Save(path);
+    const std::string temp_path = CachedFileTempPath(path);
+    model.Save(temp_path);
+    CommitCachedFile(temp_path, path, key);
   }
   return ScoreCandidates(test, ScoreRows(model, test, setup.threads));
 }
@@ -264,9 +273,20 @@ void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup
   WriteRocCsv(dir + "/roc.csv", curves);
   if (!setup.experiment.plot) return;
   const std::string script = std::string(CYLHON_SOURCE_DIR) + "/scripts/plot_roc.py";
-  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "/roc.csv' '" + dir +
-                              "/roc.png' '" + roc_title + "'";
-  if (std::system(command.c_str()) != 0) throw Error(dir + "/roc.png: plotting failed (" + command + ")");
+  // matplotlib picks the format from the name, so the temporary one keeps ".png"; renamed when
+  // whole.
+  const std::string temp_png = dir + "/roc.tmp." + std::to_string(::getpid()) + ".png";
+  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "/roc.csv' '" +
+                              temp_png + "' '" + roc_title + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::remove(temp_png.c_str());
+    throw Error(dir + "/roc.png: plotting failed: " + WriteFailureCause(dir + "/roc.png", 0) +
+                " (" + command + ")");
+  }
+  std::error_code error;
+  fs::rename(temp_png, dir + "/roc.png", error);
+  if (error)
+    throw Error(dir + "/roc.png: cannot move the finished plot into place: " + error.message());
 }
 
 }  // namespace cylhon

@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "experiments/cache_entry.h"
 #include "experiments/pipeline.h"
 #include "io/calibration_file.h"
 #include "io/oni.h"
@@ -154,10 +155,11 @@ DescriptorSet CachedGlobal(const ExperimentSetup& setup, const std::string& data
   std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(StableHash(key)));
   const std::string path = setup.experiment.work_dir + "/descriptors/" + dataset + "-" +
                            GlobalDescriptorName(kind) + "-" + hex + ".h5";
-  if (fs::exists(path)) return ReadDescriptors(path);
+  if (UsableCachedStore(path, key)) return ReadDescriptors(path);
   spdlog::info("table2: {} of {}", GlobalDescriptorName(kind), dataset);
   DescriptorSet set = DescribeGlobal(ReadCandidates(candidates_path), kind, setup.seed);
   set.attributes["candidates"] = candidates_path;
+  set.attributes["cache_key"] = CacheKeyAttribute(key);
   WriteDescriptors(path, set);
   return set;
 }

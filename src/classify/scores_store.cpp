@@ -59,9 +59,7 @@ void WriteScores(const std::string& path, const ScoreSet& set) {
   attributes.emplace("git_commit", GitCommit());
   attributes.emplace("cylhon_version", Version());
 
-  AtomicOutput output(path);
-  try {
-    H5::H5File file = h5::Create(output.temp_path());
+  h5::WriteFileAtomically(path, [&](H5::H5File& file) {
     WriteDouble(file, "score", score);
     h5::WriteInt8(file, "label", label);
     h5::WriteStrings(file, "subject", subject);
@@ -72,11 +70,7 @@ void WriteScores(const std::string& path, const ScoreSet& set) {
     h5::WriteInt64(file, "candidate", candidate);
     h5::WriteInt64(file, "hypotheses", hypotheses);
     h5::WriteAttributes(file, attributes);
-    file.close();
-  } catch (const H5::Exception& error) {
-    throw Error(path + ": HDF5 write failed (" + error.getDetailMsg() + ")");
-  }
-  output.Commit();
+  });
 }
 
 ScoreSet ReadScores(const std::string& path) {

@@ -3,6 +3,7 @@
 #include <svm.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -171,8 +172,9 @@ SvmModel SvmModel::Load(const std::string& path) {
 void SvmModel::Save(const std::string& path) const {
   CYLHON_CHECK(impl_ != nullptr);
   AtomicOutput output(path);
+  errno = 0;
   if (svm_save_model(output.temp_path().c_str(), impl_->model) != 0) {
-    throw Error(path + ": cannot write the model");
+    ThrowWriteFailure(path, output.temp_path(), errno);  // "<path>: cannot write: <cause>"
   }
   output.Commit();
 }
@@ -230,7 +232,7 @@ void WriteLibsvmData(const std::string& path, const DescriptorSet& set,
   AtomicOutput output(path);
   {
     std::FILE* file = std::fopen(output.temp_path().c_str(), "w");
-    if (file == nullptr) throw Error(path + ": cannot write");
+    if (file == nullptr) ThrowWriteFailure(path, output.temp_path(), errno);
     for (size_t row : rows) {
       CYLHON_CHECK(row < set.rows());
       std::fprintf(file, "%d", set.label[row] == kHumanLabel ? kHumanLabel : kObjectLabel);
@@ -240,7 +242,8 @@ void WriteLibsvmData(const std::string& path, const DescriptorSet& set,
       }
       std::fprintf(file, "\n");
     }
-    if (std::fclose(file) != 0) throw Error(path + ": cannot write");
+    const bool failed = std::ferror(file) != 0;
+    if (std::fclose(file) != 0 || failed) ThrowWriteFailure(path, output.temp_path(), errno);
   }
   output.Commit();
 }

@@ -30,10 +30,22 @@ int RunTrain(const CommandContext& context) {
   // The model and its layout file are both written under temporary names and renamed one after the
   // other, so a failed run leaves neither.
   AtomicOutput layout_output(ModelLayoutPath(model_path)), model_output(model_path);
-  WriteTextFileAtomically(layout_output.temp_path(),
-                          FormatModelLayout(DescriptorLayout(set), descriptors_path,
-                                            std::string("cylhon train ") + Version() + ", commit " + GitCommit()));
-  model.Save(model_output.temp_path());
+  try {
+    WriteTextFileAtomically(
+        layout_output.temp_path(),
+        FormatModelLayout(DescriptorLayout(set), descriptors_path,
+                          std::string("cylhon train ") + Version() + ", commit " + GitCommit()));
+    model.Save(model_output.temp_path());
+  } catch (const Error& error) {
+    // The writers name the temporary files; the user knows the outputs by their final names.
+    std::string message = error.what();
+    for (const AtomicOutput* output : {&layout_output, &model_output}) {
+      const size_t at = message.find(output->temp_path());
+      if (at != std::string::npos)
+        message.replace(at, output->temp_path().size(), output->final_path());
+    }
+    throw Error(message);
+  }
   layout_output.Commit();
   model_output.Commit();
 

@@ -70,14 +70,31 @@ std::string InputsHash(const CommandContext& context, const std::vector<std::str
 
 bool OutputUpToDate(const CommandContext& context, const std::string& out_path, const std::string& hash) {
   if (!std::filesystem::exists(out_path)) return false;
+  // A store is reused only when it is whole (its integrity record matches), made from the same
+  // inputs and options (inputs_hash) by this code version; anything else is named and recomputed.
+  const std::string problem = StoreIntegrityProblem(out_path, /*absent_ok=*/false);
+  if (!problem.empty()) {
+    spdlog::warn("{}: damaged ({}): recomputed", out_path, problem);
+    return false;
+  }
   try {
     const StoreAttributes attributes = ReadStoreAttributes(out_path);
     const auto stored = attributes.find("inputs_hash");
     const auto shard = attributes.find("shard");
-    if (stored == attributes.end() || stored->second != hash) return false;
+    const auto commit = attributes.find("git_commit");
+    if (commit != attributes.end() && commit->second != GitCommit()) {
+      spdlog::warn("{}: written by cylhon commit {}, this is commit {}: recomputed", out_path,
+                   commit->second, GitCommit());
+      return false;
+    }
+    if (stored == attributes.end() || stored->second != hash) {
+      spdlog::warn("{}: made from other inputs or options: recomputed", out_path);
+      return false;
+    }
     if (shard != attributes.end() && shard->second != context.shard.ToString()) return false;
-  } catch (const Error&) {
-    return false;  // not a complete store: it is rewritten
+  } catch (const Error& error) {
+    spdlog::warn("{}: unreadable ({}): recomputed", out_path, error.what());
+    return false;
   }
   spdlog::info("{}: up to date (same inputs and options), skipped", out_path);
   return true;

@@ -1,13 +1,16 @@
 // cylhon: the only code that sees argv. Parses the common options, loads and validates the whole
 // config before any work, then hands over to the subcommand's library-backed run function.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/termination.h"
 #include "core/version.h"
 
 namespace cylhon::cli {
@@ -92,6 +95,7 @@ int RunCommand(const Command& command, int argc, char** argv) {
     return 0;
   }
   InitLogging(context.args.count("quiet") > 0, context.args.count("verbose") > 0);
+  InstallTerminationHandler("cylhon " + command.name);
 
   // The whole config is validated before any work starts (every section, not only this stage's).
   if (context.args.count("config")) {
@@ -159,6 +163,11 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const cylhon::Error& error) {
     std::fprintf(stderr, "error: %s\n", error.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& error) {
+    // Folder creation and renames: name the path first, then the cause as our own errors do.
+    std::fprintf(stderr, "error: %s: %s\n", error.path1().c_str(),
+                 cylhon::WriteFailureCause(error.path1().string(), error.code().value()).c_str());
     return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "error: %s\n", error.what());

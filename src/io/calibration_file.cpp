@@ -87,25 +87,23 @@ Calibration ReadCalibration(const std::string& path) {
 }
 
 void WriteCalibration(const std::string& path, const Calibration& calibration) {
-  AtomicOutput output(path);
-  {
-    // The temporary name must keep the .yml ending so that OpenCV writes YAML.
-    cv::FileStorage storage(output.temp_path(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-    if (!storage.isOpened()) throw Error(path + ": cannot write calibration file");
-    for (size_t i = 0; i < calibration.kinects.size(); ++i) {
-      const KinectCalibration& kinect = calibration.kinects[i];
-      cv::Mat K, world_from_kinect;
-      cv::eigen2cv(kinect.intrinsics.K(), K);
-      cv::eigen2cv(kinect.world_from_kinect.ToMatrix(), world_from_kinect);
-      storage << "kinect" + std::to_string(i + 1) << "{";
-      storage << "K" << K << "width" << kinect.intrinsics.width << "height" << kinect.intrinsics.height;
-      storage << "world_from_kinect" << world_from_kinect;
-      storage << "}";
-    }
-    storage << "provenance" << calibration.provenance;
-    storage.release();
+  // OpenCV's FileStorage does not report failed writes: the YAML is made in memory and written by
+  // WriteTextFileAtomically, which checks every write (a full disk is an error, not a cut file).
+  cv::FileStorage storage(
+      ".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  for (size_t i = 0; i < calibration.kinects.size(); ++i) {
+    const KinectCalibration& kinect = calibration.kinects[i];
+    cv::Mat K, world_from_kinect;
+    cv::eigen2cv(kinect.intrinsics.K(), K);
+    cv::eigen2cv(kinect.world_from_kinect.ToMatrix(), world_from_kinect);
+    storage << "kinect" + std::to_string(i + 1) << "{";
+    storage << "K" << K << "width" << kinect.intrinsics.width << "height"
+            << kinect.intrinsics.height;
+    storage << "world_from_kinect" << world_from_kinect;
+    storage << "}";
   }
-  output.Commit();
+  storage << "provenance" << calibration.provenance;
+  WriteTextFileAtomically(path, storage.releaseAndGetString());
 }
 
 void CheckKinectCount(const Calibration& calibration, int expected_count, const std::string& path) {

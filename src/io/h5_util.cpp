@@ -1,6 +1,8 @@
 #include "io/h5_util.h"
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/integrity.h"
 
 namespace cylhon::h5 {
 namespace {
@@ -52,6 +54,46 @@ H5::H5File Create(const std::string& path) {
     return H5::H5File(path, H5F_ACC_TRUNC, FileNoTimes());
   } catch (const H5::Exception& error) {
     throw Error(path + ": cannot create HDF5 file (" + Describe(error) + ")");
+  }
+}
+
+void WriteFileAtomically(const std::string& path, const std::function<void(H5::H5File&)>& write) {
+  H5::Exception::dontPrint();
+  std::string image;
+  try {
+    H5::FileAccPropList access;
+    H5Pset_fapl_core(access.getId(), 4 << 20, /*backing_store=*/false);  // in memory only
+    H5::H5File file(path, H5F_ACC_TRUNC, FileNoTimes(), access);
+    write(file);
+    WriteAttributes(file, {{"integrity", IntegrityPlaceholder()}});
+    file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
+    if (size <= 0) throw Error(path + ": HDF5 could not produce the file image");
+    image.resize(static_cast<size_t>(size));
+    if (H5Fget_file_image(file.getId(), image.data(), image.size()) != size) {
+      throw Error(path + ": HDF5 could not produce the file image");
+    }
+    file.close();
+  } catch (const H5::Exception& error) {
+    throw Error(path + ": HDF5 write failed (" + Describe(error) + ")");
+  }
+  SealIntegrity(&image);
+  WriteBytesAtomically(path, image);
+}
+
+std::string CheckStoreIntegrity(const std::string& path, bool absent_ok) {
+  const std::string problem = CheckFileIntegrity(path);
+  if (problem.empty() || !absent_ok) return problem;
+  // An older store, one made by another tool, or not a store at all has no "integrity" attribute (its
+  // bytes may still hold a removed one's text): the reader's own checks and messages apply to it.
+  const bool no_record = problem.rfind("no integrity record", 0) == 0;
+  try {
+    H5::Exception::dontPrint();
+    if (!H5::H5File::isHdf5(path)) return no_record ? "" : problem;
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    return file.attrExists("integrity") ? problem : "";
+  } catch (const H5::Exception&) {
+    return no_record ? "" : problem;
   }
 }
 
@@ -168,7 +210,8 @@ StoreAttributes ReadAttributes(const H5::Group& group) {
   const int count = group.getNumAttrs();
   for (int i = 0; i < count; ++i) {
     H5::Attribute attribute = group.openAttribute(static_cast<unsigned>(i));
-    if (attribute.getTypeClass() != H5T_STRING) continue;
+    // The integrity record belongs to the file's bytes, not to what the store holds.
+    if (attribute.getTypeClass() != H5T_STRING || attribute.getName() == "integrity") continue;
     std::string value;
     attribute.read(attribute.getStrType(), value);
     attributes[attribute.getName()] = value;

@@ -5,6 +5,7 @@
 #include <H5Cpp.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,16 @@ H5::FileCreatPropList FileNoTimes();
 
 /// \brief Creates a file for writing (truncating); errors name `path`.
 H5::H5File Create(const std::string& path);
+/// \brief Builds the file in memory (HDF5's core driver), seals an "integrity" root attribute with
+/// its size and checksum (core/integrity.h) and writes the bytes with WriteBytesAtomically: every
+/// disk write is then ours and checked (a full disk is "<path>: cannot write: no space left on
+/// device", with nothing under `path`), and HDF5 never prints close errors of a half-written file
+/// on stderr. `write` adds the datasets and attributes.
+void WriteFileAtomically(const std::string& path, const std::function<void(H5::H5File&)>& write);
+/// \brief "" when the file at `path` carries an integrity record matching its bytes, else what is
+/// wrong. Files written before records existed have none: `absent_ok` accepts them.
+std::string CheckStoreIntegrity(const std::string& path, bool absent_ok);
+
 /// \brief Opens an existing HDF5 file read-only; errors name `path`.
 H5::H5File Open(const std::string& path);
 

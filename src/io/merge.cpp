@@ -38,6 +38,14 @@ std::vector<Shard> CheckShards(const std::vector<std::string>& paths, const std:
     for (const auto& [key, value] : attributes[0]) {
       if (ShardSpecific(key)) continue;
       const auto other = attributes[i].find(key);
+      if ((key == "git_commit" || key == "cylhon_version") && other != attributes[i].end() &&
+          other->second != value) {
+        // Stale code: results of two code versions are never mixed into one store.
+        throw Error(paths[i] + ": written by cylhon " +
+                    (key == "git_commit" ? "commit " : "version ") + other->second + ", " +
+                    paths[0] + " by " + value +
+                    ": shards of different code versions are not merged (rerun the stale shard)");
+      }
       if (other == attributes[i].end() || other->second != value) {
         throw Error(paths[i] + ": attribute '" + key + "' differs from " + paths[0] +
                     " (shards of different runs or options)");

@@ -147,11 +147,9 @@ void WriteOni(const std::string& path, const OniStreamInfo& info,
     }
   }
 
-  EnsureParentDirectory(path);
-  AtomicOutput output(path);
+  // The container is made in memory and written by WriteBytesAtomically, which checks every write.
+  std::ostringstream out(std::ios::binary);
   {
-    std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write (" + output.temp_path() + ")");
     oni::ContainerWriter writer(out);
     const uint32_t codec =
         info.depth_codec == DepthCodec::kNone ? oni::kCodecNone : oni::kCodec16zT;
@@ -185,10 +183,8 @@ void WriteOni(const std::string& path, const OniStreamInfo& info,
       }
     }
     writer.Finish();
-    out.close();
-    if (!out) throw Error(path + ": write failed (disk full?)");
   }
-  output.Commit();
+  WriteBytesAtomically(path, out.str());
 }
 
 std::vector<OniFrame> ReadOni(const std::string& path, OniStreamInfo* info) {

@@ -385,17 +385,8 @@ void WriteOrganizedPcd(const std::string& path, const OrganizedCloud& cloud) {
     std::memcpy(&data[16 * i], xyz, 12);
     std::memcpy(&data[16 * i + 12], &rgba, 4);
   }
-  EnsureParentDirectory(path);
-  AtomicOutput output(path);
-  {
-    std::ofstream out(output.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write (" + output.temp_path() + ")");
-    out.write(header.data(), std::streamsize(header.size()));
-    out.write(data.data(), std::streamsize(data.size()));
-    out.close();
-    if (!out) throw Error(path + ": write failed (disk full?)");
-  }
-  output.Commit();
+  // One checked write of header + data (a full disk is an error naming `path`, never a cut file).
+  WriteBytesAtomically(path, header + std::string(data.data(), data.size()));
 }
 
 OrganizedCloud ReadOrganizedPcd(const std::string& path, const PcdReadOptions& options) {

@@ -1,6 +1,7 @@
 #include "io/stores.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -28,19 +29,17 @@ void CheckKind(const std::string& path, const StoreAttributes& attributes, const
 
 template <typename Write>
 void WriteAtomically(const std::string& path, Write write) {
-  AtomicOutput output(path);
-  try {
-    H5::H5File file = h5::Create(output.temp_path());
-    write(file);
-    file.close();
-  } catch (const H5::Exception& error) {
-    throw Error(path + ": HDF5 write failed (" + error.getDetailMsg() + ")");
-  }
-  output.Commit();
+  h5::WriteFileAtomically(path, [&](H5::H5File& file) { write(file); });
 }
 
+// Every read first checks the file's integrity record: a store cut short or bit-flipped is refused
+// here, before HDF5 decodes anything of it.
 template <typename Read>
 auto ReadGuarded(const std::string& path, Read read) {
+  if (!std::filesystem::is_regular_file(path))
+    throw Error(path + ": not an HDF5 file (or missing)");
+  const std::string problem = h5::CheckStoreIntegrity(path, /*absent_ok=*/true);
+  if (!problem.empty()) throw Error(path + ": file truncated or corrupt (" + problem + ")");
   try {
     H5::H5File file = h5::Open(path);
     return read(file);
@@ -199,6 +198,10 @@ DescriptorSet ReadDescriptors(const std::string& path) {
     h5::CheckRows(path, "candidate", set.candidate.size(), rows);
     return set;
   });
+}
+
+std::string StoreIntegrityProblem(const std::string& path, bool absent_ok) {
+  return h5::CheckStoreIntegrity(path, absent_ok);
 }
 
 StoreAttributes ReadStoreAttributes(const std::string& path) {

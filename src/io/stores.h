@@ -60,6 +60,10 @@ DescriptorSet ReadDescriptors(const std::string& path);
 /// \brief The kind of store at `path` ("candidates", "descriptors", "scores", or "" when not ours),
 /// from its `cylhon_store` attribute; throws when it is not an HDF5 file.
 std::string StoreKind(const std::string& path);
+/// \brief "" when the store's integrity record (size + checksum, core/integrity.h) matches its
+/// bytes, else what is wrong. `absent_ok`: a store written before records existed (none) is
+/// accepted.
+std::string StoreIntegrityProblem(const std::string& path, bool absent_ok);
 /// \brief All root attributes of an HDF5 file written by cylhon.
 StoreAttributes ReadStoreAttributes(const std::string& path);
 

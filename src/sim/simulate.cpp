@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/termination.h"
 #include "io/calibration_file.h"
 #include "io/oni.h"
 #include "io/pcd.h"
@@ -524,6 +525,8 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
         throw;
       }
       fs::rename(recording + "/sessions/" + folder, recording + "/sessions/" + plans[i].name);
+      NoteFinished(recording + "/sessions/" +
+                   plans[i].name);  // said on SIGTERM (core/termination.h)
       progress.Tick();
     }
     progress.Finish();

@@ -51,11 +51,26 @@ TEST(StoresBadInput, MissingGarbageAndTruncatedFilesAreNamed) {
   }
 }
 
+TEST(StoresBadInput, AStoreEditedAfterItWasWrittenIsRefusedAsDamaged) {
+  testing::TempDir dir("stores_edited");
+  WriteDescriptors(dir.File("d.h5"), Small());
+  {
+    H5::H5File file(dir.File("d.h5"), H5F_ACC_RDWR);
+    file.unlink("sample_id");
+  }
+  const std::string message = ReadError(dir.File("d.h5"));
+  EXPECT_NE(message.find("d.h5: file truncated or corrupt (checksum mismatch"), std::string::npos)
+      << message;
+}
+
+// The edits below also drop the integrity record (as a store made by another tool has none), so
+// that the shape and attribute checks behind it are what refuses them.
 TEST(StoresBadInput, WrongShapesAndMissingAttributesAreNamed) {
   testing::TempDir dir("stores_shapes");
   WriteDescriptors(dir.File("d.h5"), Small());
   {
     H5::H5File file(dir.File("d.h5"), H5F_ACC_RDWR);
+    file.removeAttr("integrity");
     file.unlink("label");
     const hsize_t dims[1] = {3};
     file.createDataSet("label", H5::PredType::NATIVE_INT8, H5::DataSpace(1, dims));
@@ -66,6 +81,7 @@ TEST(StoresBadInput, WrongShapesAndMissingAttributesAreNamed) {
   WriteDescriptors(dir.File("e.h5"), Small());
   {
     H5::H5File file(dir.File("e.h5"), H5F_ACC_RDWR);
+    file.removeAttr("integrity");
     file.removeAttr("cylhon_store");
   }
   message = ReadError(dir.File("e.h5"));
@@ -74,6 +90,7 @@ TEST(StoresBadInput, WrongShapesAndMissingAttributesAreNamed) {
   WriteDescriptors(dir.File("f.h5"), Small());
   {
     H5::H5File file(dir.File("f.h5"), H5F_ACC_RDWR);
+    file.removeAttr("integrity");
     file.unlink("sample_id");
   }
   message = ReadError(dir.File("f.h5"));
