@@ -52,6 +52,9 @@ TEST_P(KilledJobs, EveryRerunCompletesWithTheCleanBytesAndSigtermSaysWhatWasFini
   std::filesystem::create_directories(dir);
   std::mt19937_64 rng(StableHash(stage));
   int killed[2] = {0, 0}, finished_first = 0;
+  // A run's length on this machine now: the clean run's, or the shortest run that beat its kill
+  // (the clean run may have been timed under more load), so that kills land inside runs.
+  double run_seconds = clean_seconds;
 
   for (int i = 0; i < kills; ++i) {
     const int signal = i % 2 == 0 ? SIGKILL : SIGTERM;
@@ -67,7 +70,7 @@ TEST_P(KilledJobs, EveryRerunCompletesWithTheCleanBytesAndSigtermSaysWhatWasFini
     // over).
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started.start).count();
-    std::uniform_real_distribution<double> when(0.0, std::max(0.02, clean_seconds - elapsed));
+    std::uniform_real_distribution<double> when(0.0, std::max(0.02, run_seconds - elapsed));
     std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
     kill(started.pid, signal);
     const RunResult result = Wait(started);
@@ -92,6 +95,7 @@ TEST_P(KilledJobs, EveryRerunCompletesWithTheCleanBytesAndSigtermSaysWhatWasFini
     } else {
       ASSERT_EQ(result.exit_code, 0) << what << ": " << result.err;  // it finished before the kill
       ++finished_first;
+      run_seconds = std::min(run_seconds, result.seconds);
     }
     ExpectWholeOrAbsent(expected, dir, what);
     if (Complete(expected, dir)) {  // start the next kill on a fresh run
