@@ -27,6 +27,22 @@ std::string FirstWithExtension(const std::string& dir, const std::string& extens
   return found.empty() ? "" : found.front();
 }
 
+/// The entry of `cache` under `key`, loaded by `load()` on first use. Loading runs unlocked, so two
+/// first callers may both load; the first stored wins and both get it.
+template <typename T, typename Load>
+std::shared_ptr<const T> Cached(std::mutex& mutex,
+                                std::map<std::string, std::shared_ptr<const T>>& cache,
+                                const std::string& key, Load load) {
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+  }
+  std::shared_ptr<const T> loaded = load();
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache.emplace(key, std::move(loaded)).first->second;
+}
+
 /// Garment weights W(i, b) = Σ_k w_ik·Wbody(v_ik, b), terms ≤ 1e-4 dropped (which drops every
 /// negative one), then normalised and capped at 6.
 std::vector<Influences> DerivedInfluences(const ClothFile& cloth, const Rig& rig) {
@@ -103,18 +119,14 @@ int BodyModel::Bone(const std::string& name) const {
 }
 
 std::shared_ptr<const Target> BodyModel::Impl::TargetOf(const std::string& file) const {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = targets_.find(file);
-    if (it != targets_.end()) return it->second;
-  }
-  auto target = std::make_shared<const Target>(ReadTarget(dir + "/" + file));
-  for (int v : target->vertex)
-    if (v >= static_cast<int>(base.vertices.size()))
-      throw Error(dir + "/" + file + ": vertex " + std::to_string(v) + " beyond base.obj's " +
-                  std::to_string(base.vertices.size()));
-  std::lock_guard<std::mutex> lock(mutex_);
-  return targets_.emplace(file, target).first->second;
+  return Cached(mutex_, targets_, file, [&] {
+    auto target = std::make_shared<const Target>(ReadTarget(dir + "/" + file));
+    for (int v : target->vertex)
+      if (v >= static_cast<int>(base.vertices.size()))
+        throw Error(dir + "/" + file + ": vertex " + std::to_string(v) + " beyond base.obj's " +
+                    std::to_string(base.vertices.size()));
+    return target;
+  });
 }
 
 std::vector<Eigen::Vector3f> BodyModel::Impl::Morph(const BodyShape& shape) const {
@@ -136,38 +148,34 @@ std::vector<Eigen::Vector3f> BodyModel::Impl::Morph(const BodyShape& shape) cons
 std::shared_ptr<const Cloth> BodyModel::Impl::ClothOf(const std::string& kind,
                                                       const std::string& folder) const {
   const std::string key = kind + "/" + folder;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = cloths_.find(key);
-    if (it != cloths_.end()) return it->second;
-  }
-  const std::string folder_path = dir + "/" + key;
-  const std::string mhclo = FirstWithExtension(folder_path, ".mhclo");
-  if (mhclo.empty())
-    throw Error(folder_path + ": no .mhclo (unknown " + kind + " '" + folder + "')");
-  auto cloth = std::make_shared<Cloth>();
-  cloth->folder = folder;
-  cloth->kind = kind;
-  cloth->file = ReadCloth(mhclo);
-  cloth->mesh = ReadQuadObj(cloth->file.obj_file);
-  if (cloth->mesh.vertices.size() != cloth->file.refs.size())
-    throw Error(mhclo + ": " + std::to_string(cloth->file.refs.size()) + " verts lines for the " +
-                std::to_string(cloth->mesh.vertices.size()) + " vertices of " +
-                cloth->file.obj_file);
-  for (const auto& ref : cloth->file.refs)
-    for (int k = 0; k < (ref.single ? 1 : 3); ++k)
-      if (ref.vertex[k] >= static_cast<int>(base.vertices.size()))
-        throw Error(mhclo + ": body vertex " + std::to_string(ref.vertex[k]) + " beyond base.obj");
-  cloth->influences = cloth->file.weights_file.empty()
-                          ? DerivedInfluences(cloth->file, *rig)
-                          : rig->InfluencesOf(ReadWeights(cloth->file.weights_file),
-                                              static_cast<int>(cloth->mesh.vertices.size()));
-  const std::string stem = mhclo.substr(0, mhclo.size() - 6);
-  const std::string thumb = stem + ".thumb";
-  cloth->thumb_top = ThumbColour(thumb, 1);
-  cloth->thumb_bottom = ThumbColour(thumb, 2);
-  std::lock_guard<std::mutex> lock(mutex_);
-  return cloths_.emplace(key, cloth).first->second;
+  return Cached(mutex_, cloths_, key, [&]() -> std::shared_ptr<const Cloth> {
+    const std::string folder_path = dir + "/" + key;
+    const std::string mhclo = FirstWithExtension(folder_path, ".mhclo");
+    if (mhclo.empty())
+      throw Error(folder_path + ": no .mhclo (unknown " + kind + " '" + folder + "')");
+    auto cloth = std::make_shared<Cloth>();
+    cloth->folder = folder;
+    cloth->kind = kind;
+    cloth->file = ReadCloth(mhclo);
+    cloth->mesh = ReadQuadObj(cloth->file.obj_file);
+    if (cloth->mesh.vertices.size() != cloth->file.refs.size())
+      throw Error(mhclo + ": " + std::to_string(cloth->file.refs.size()) + " verts lines for the " +
+                  std::to_string(cloth->mesh.vertices.size()) + " vertices of " +
+                  cloth->file.obj_file);
+    for (const auto& ref : cloth->file.refs)
+      for (int k = 0; k < (ref.single ? 1 : 3); ++k)
+        if (ref.vertex[k] >= static_cast<int>(base.vertices.size()))
+          throw Error(mhclo + ": body vertex " + std::to_string(ref.vertex[k]) +
+                      " beyond base.obj");
+    cloth->influences = cloth->file.weights_file.empty()
+                            ? DerivedInfluences(cloth->file, *rig)
+                            : rig->InfluencesOf(ReadWeights(cloth->file.weights_file),
+                                                static_cast<int>(cloth->mesh.vertices.size()));
+    const std::string thumb = mhclo.substr(0, mhclo.size() - 6) + ".thumb";
+    cloth->thumb_top = ThumbColour(thumb, 1);
+    cloth->thumb_bottom = ThumbColour(thumb, 2);
+    return cloth;
+  });
 }
 
 std::vector<Eigen::Vector3f> BodyModel::Impl::Fit(const Cloth& cloth,
@@ -194,14 +202,9 @@ std::vector<Eigen::Vector3f> BodyModel::Impl::Fit(const Cloth& cloth,
 }
 
 std::shared_ptr<const BvhFile> BodyModel::Impl::BvhOf(const std::string& stem) const {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = bvhs_.find(stem);
-    if (it != bvhs_.end()) return it->second;
-  }
-  auto bvh = std::make_shared<const BvhFile>(ReadBvh(dir + "/poses/" + stem + ".bvh"));
-  std::lock_guard<std::mutex> lock(mutex_);
-  return bvhs_.emplace(stem, bvh).first->second;
+  return Cached(mutex_, bvhs_, stem, [&] {
+    return std::make_shared<const BvhFile>(ReadBvh(dir + "/poses/" + stem + ".bvh"));
+  });
 }
 
 std::shared_ptr<const RestBody> BodyModel::Impl::RestOf(const Subject& subject) const {

@@ -55,8 +55,7 @@ const OptionsBinding<DatasetOptions>& DatasetOptionsBinding() {
         .Text("makehuman_poses", &DatasetOptions::makehuman_poses,
               "MakeHuman people: comma list of pose families: standing, walking, sitting, bending, "
               "reaching, crouching, arms_crossed, phone, carrying, leaning, bvh (one of the 15 CC0 "
-              "BVH "
-              "poses)")
+              "BVH poses)")
         .Real("gait_phase_per_frame", &DatasetOptions::gait_phase_per_frame, 0.0, 1.0,
               "walking MakeHuman people: gait phase advance between frames (a cycle is 1)")
         .Int("difficulty_stride_px", &DatasetOptions::difficulty_stride_px, 0, 64,
