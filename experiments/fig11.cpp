@@ -1,15 +1,19 @@
-// Fig. 11 (§3.2): the complete point cloud against single views. CPC: the fused cloud, model trained on
-// CPC clouds. SPC: each Kinect's part of a candidate alone, model trained on single-view clouds (the
-// Kinects pooled). Max-SPC: per candidate, the best of its Kinects' SPC scores.
+// Fig. 11 (§3.2): the complete point cloud against single views. CPC: the fused cloud, model
+// trained on CPC clouds. SPC: each Kinect's part of a candidate alone, model trained on single-view
+// clouds (the Kinects pooled). Max-SPC: per candidate, the best of its Kinects' SPC scores. The
+// paper's ordering CPC > Max-SPC > SPC is tested pair by pair on the same people and objects
+// (verdicts.csv).
 #include "core/log.h"
-#include "experiments/pipeline.h"
+#include "experiments/breakdowns.h"
+#include "experiments/verdicts.h"
 
 namespace cylhon {
 
 void RunFig11(const ExperimentContext& context) {
   const ExperimentSetup setup = ExperimentSetup::From(context);
   const auto& binding = DescriptorOptionsBinding();
-  const SvmOptions svm = DefaultHyperParameters(setup);
+  GridChoice grid;
+  const SvmOptions svm = DefaultHyperParameters(setup, &grid);
 
   DescriptorOptions options = setup.descriptor;
   options.views = DescribeViews::kAll;
@@ -17,37 +21,58 @@ void RunFig11(const ExperimentContext& context) {
   const DescriptorSet train_cpc = SelectViews(train_all, false);
   const DescriptorSet train_spc = SelectViews(train_all, true);
   const std::string key = binding.Format(options);
+  const std::vector<std::string> splits = SplitList(setup.experiment.test_datasets);
 
-  std::vector<MetricsRow> rows;
+  std::vector<MetricsRow> rows, breakdown_rows;
   std::vector<LabelledRoc> curves;
-  for (const std::string& split : SplitList(setup.experiment.test_datasets)) {
+  std::vector<ClaimVerdict> verdicts;
+  std::vector<DifficultyLabels> labels;
+  for (const std::string& split : splits) {
+    labels.push_back(ReadDifficultyLabels(setup.experiment, split));
     const DescriptorSet test_all = CachedDescriptors(setup, split, options);
-    const auto cpc = TrainAndScore(setup, train_cpc, SelectViews(test_all, false), svm, "cpc|" + key);
-    const auto spc = TrainAndScore(setup, train_spc, SelectViews(test_all, true), svm, "spc|" + key);
+    const auto cpc =
+        TrainAndScore(setup, train_cpc, SelectViews(test_all, false), svm, "cpc|" + key);
+    const auto spc =
+        TrainAndScore(setup, train_spc, SelectViews(test_all, true), svm, "spc|" + key);
     const auto max_spc = MaxOverViews(spc);
-    for (const auto& [method, scores] : std::vector<std::pair<std::string, std::vector<CandidateScore>>>{
+    for (const auto& [method, scores] :
+         std::vector<std::pair<std::string, std::vector<CandidateScore>>>{
              {"CPC", cpc}, {"Max-SPC", max_spc}, {"SPC", spc}}) {
       rows.push_back(Summarise(setup, scores, method, split, "views"));
-      spdlog::info("fig11 {} {}: AUC {:.4f} F {:.3f}", split, method, rows.back().auc, rows.back().f1);
-      if (split == setup.experiment.roc_split) curves.push_back(Roc(scores, method, split, "views"));
+      spdlog::info("fig11 {} {}: AUC {:.4f} F {:.3f}", split, method, rows.back().auc,
+                   rows.back().f1);
+      if (split == setup.experiment.roc_split)
+        curves.push_back(Roc(scores, method, split, "views"));
+      const auto broken_down = BreakdownRows(setup, scores, labels.back(), method, split, "views");
+      breakdown_rows.insert(breakdown_rows.end(), broken_down.begin(), broken_down.end());
+    }
+    // Each adjacent pair of the paper's ordering, and its two ends.
+    const double threshold = setup.eval.threshold;
+    const ComparedMethod cpc_method{"CPC", &cpc, threshold},
+        max_method{"Max-SPC", &max_spc, threshold}, spc_method{"SPC", &spc, threshold};
+    for (const auto& [better, worse] :
+         {std::make_pair(cpc_method, max_method), std::make_pair(max_method, spc_method),
+          std::make_pair(cpc_method, spc_method)}) {
+      const auto pair =
+          CompareOnSameClusters(setup, better.name + " > " + worse.name, split, better, worse);
+      verdicts.insert(verdicts.end(), pair.begin(), pair.end());
     }
   }
-  std::string verdict;
-  for (const std::string& split : SplitList(setup.experiment.test_datasets)) {
-    double cpc = 0, max_spc = 0, spc = 0;
-    for (const auto& row : rows) {
-      if (row.split != split) continue;
-      (row.method == "CPC" ? cpc : row.method == "Max-SPC" ? max_spc : spc) = row.auc;
-    }
-    const bool ordered = cpc >= max_spc && max_spc >= spc;
-    verdict += "- " + split + ": AUC CPC " + Fixed3(cpc) + ", Max-SPC " + Fixed3(max_spc) + ", SPC " +
-               Fixed3(spc) + (ordered ? " — the paper's ordering holds\n" : " — the paper's ordering is NOT met\n");
-  }
+  rows.insert(rows.end(), breakdown_rows.begin(), breakdown_rows.end());
+  std::vector<BreakdownColumn> columns;
+  for (const char* method : {"CPC", "Max-SPC", "SPC"})
+    columns.push_back({method, setup.experiment.roc_split, "views", method});
   const std::string table =
-      "# Fig. 11 — complete vs single point clouds\n\nThe paper: CPC > Max-SPC > SPC (ROC); a single view "
-      "decreases the performance significantly.\n\n" + verdict + "\n" + MetricsMarkdown(rows) +
+      "# Fig. 11 — complete vs single point clouds\n\nThe paper: CPC > Max-SPC > SPC (ROC); a "
+      "single view "
+      "decreases the performance significantly. C, γ: " +
+      grid.Describe() + ".\n\n" + MetricsMarkdown(rows) + "\n" + VerdictsMarkdown(verdicts, setup) +
+      "\nBreakdown on " + setup.experiment.roc_split +
+      " (SPC: people = Kinect views of people).\n\n" + BreakdownMarkdown(rows, columns, labels) +
       "\nROC curves (" + setup.experiment.roc_split + "): roc.png; intervals in metrics.csv.\n";
-  WriteResults(context, setup, rows, curves, table, "Fig. 11 — CPC vs Max-SPC vs SPC (" + setup.experiment.roc_split + ")");
+  WriteResults(context, setup, rows, curves, table,
+               "Fig. 11 — CPC vs Max-SPC vs SPC (" + setup.experiment.roc_split + ")");
+  WriteVerdicts(context, setup, verdicts);
 }
 
 }  // namespace cylhon

@@ -131,43 +131,81 @@ DescriptorSet SelectViews(const DescriptorSet& set, bool single) {
   return FilterRows(set, [&](size_t row) { return single ? set.view[row] >= 1 : set.view[row] == -1; });
 }
 
+std::string GridChoice::Describe() const {
+  if (!searched) return "C and γ as configured (grid search off)";
+  char criterion_text[32];
+  std::snprintf(criterion_text, sizeof(criterion_text), "%.4f", criterion);
+  std::string text = std::string("cross-validated criterion ") + criterion_text;
+  if (tied <= 1) return text + " (no tie)";
+  return text + "; " + std::to_string(tied) + " grid points tied within " + TieToleranceText() +
+         ", broken by the smallest C, then the smallest γ";
+}
+
+std::string TieToleranceText() {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", kCriterionTieTolerance);
+  return text;
+}
+
+SweepChoice ChooseSweepValue(const std::vector<double>& aucs, const std::vector<std::string>& values,
+                             const std::string& paper_value) {
+  CYLHON_CHECK(aucs.size() == values.size());
+  SweepChoice choice;
+  choice.tied = TiedForBest(aucs);
+  if (choice.tied.empty()) return choice;
+  choice.index = static_cast<int>(choice.tied.front());
+  for (size_t i : choice.tied) {
+    if (values[i] != paper_value) continue;
+    choice.index = static_cast<int>(i);
+    choice.paper_among_tied = true;
+  }
+  return choice;
+}
+
 SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorSet& train,
-                                 const std::string& cache_key) {
+                                 const std::string& cache_key, GridChoice* choice) {
   SvmOptions svm = setup.svm;
+  if (choice != nullptr) *choice = GridChoice{};
   if (!svm.grid_search) return svm;
-  const std::string key = cache_key + SvmKey(svm);
+  // "ties=" names the tie rule: a choice cached before it (broken by float noise) is not reused.
+  const std::string key = cache_key + SvmKey(svm) + "ties=" + TieToleranceText() + ",smallest C,smallest gamma";
   const std::string path =
       setup.experiment.work_dir + "/models/" + Hex(StableHash(key, setup.seed)) + ".grid";
   if (UsableCachedFile(path, key)) {
     std::ifstream file(path);
-    if (file >> svm.c >> svm.gamma) {
+    GridChoice cached;
+    cached.searched = true;
+    if (file >> svm.c >> svm.gamma >> cached.criterion >> cached.tied) {
       svm.grid_search = false;
+      if (choice != nullptr) *choice = cached;
       return svm;
     }
+    svm = setup.svm;
   }
   spdlog::info("grid search over C x gamma ({}-fold, subject-grouped) on {} rows", svm.folds, train.rows());
   const GridSearchResult result =
       GridSearch(train, TrainingRows(train), svm, setup.seed, setup.threads);
-  spdlog::info("chosen C = {} gamma = {} (cross-validated criterion {:.4f})", result.c, result.gamma,
-               result.criterion);
+  spdlog::info("chosen C = {} gamma = {} (cross-validated criterion {:.4f}, {} point(s) tied within {})",
+               result.c, result.gamma, result.criterion, result.tied, TieToleranceText());
   std::ostringstream text;
   text.precision(17);
-  text << result.c << " " << result.gamma << " " << result.criterion << "\n";
+  text << result.c << " " << result.gamma << " " << result.criterion << " " << result.tied << "\n";
   const std::string temp_path = CachedFileTempPath(path);
   WriteTextFileAtomically(temp_path, text.str());
   CommitCachedFile(temp_path, path, key);
   svm.c = result.c;
   svm.gamma = result.gamma;
   svm.grid_search = false;
+  if (choice != nullptr) *choice = {true, result.criterion, result.tied};
   return svm;
 }
 
-SvmOptions DefaultHyperParameters(const ExperimentSetup& setup) {
+SvmOptions DefaultHyperParameters(const ExperimentSetup& setup, GridChoice* choice) {
   const DescriptorSet train =
       SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
   return ChooseHyperParameters(
       setup, SubjectSplit(train, setup.experiment.validation_fraction, setup.seed, false),
-      "defaults-fit|" + DescriptorOptionsBinding().Format(setup.descriptor));
+      "defaults-fit|" + DescriptorOptionsBinding().Format(setup.descriptor), choice);
 }
 
 std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const DescriptorSet& train,
@@ -241,6 +279,9 @@ std::string Fixed3(double value) {
 std::string MetricsMarkdown(const std::vector<MetricsRow>& rows) {
   std::string text = "| method | split | setting | precision | recall | F | AUC |\n|---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
+    const bool breakdown = std::any_of(row.extra.begin(), row.extra.end(),
+                                       [](const auto& column) { return column.first == "breakdown"; });
+    if (breakdown) continue;  // BreakdownMarkdown shows those
     text += "| " + row.method + " | " + row.split + " | " + row.setting + " | " + Fixed3(row.precision) +
             " | " + Fixed3(row.recall) + " | " + Fixed3(row.f1) + " | " + Fixed3(row.auc) + " |\n";
   }

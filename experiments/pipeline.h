@@ -3,6 +3,7 @@
 // <work_dir> by a hash of everything that determines them, so rerunning a sweep recomputes nothing.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,13 +42,36 @@ DescriptorSet SubjectSplit(const DescriptorSet& set, double validation_fraction,
 /// \brief Only rows of the given views (-1 CPC; >= 1 single views when `single` is true).
 DescriptorSet SelectViews(const DescriptorSet& set, bool single);
 
-/// \brief C and γ from a subject-grouped grid search on `train`, cached by `cache_key`.
+/// \brief How the grid search chose C and γ, for table.md.
+struct GridChoice {
+  bool searched = false;   // false: [svm] grid_search off, C and γ as configured
+  double criterion = NAN;  // the chosen point's cross-validated criterion
+  int tied = 1;            // grid points tied for the best within kCriterionTieTolerance
+  /// \brief One sentence: the criterion, and whether a tie occurred and how it was broken.
+  std::string Describe() const;
+};
+/// \brief kCriterionTieTolerance as text ("0.0001").
+std::string TieToleranceText();
+
+/// \brief The Table 1 choice of one parameter from its validation AUCs. The AUCs are compared
+/// rounded to kCriterionTieTolerance (TiedForBest); among tied values the paper's wins when it is
+/// one of them (a tie is no evidence against the paper), else the first in the swept order.
+struct SweepChoice {
+  int index = -1;            // the chosen value (-1: no value with a defined AUC)
+  std::vector<size_t> tied;  // every value tied for the best (one: no tie)
+  bool paper_among_tied = false;
+};
+SweepChoice ChooseSweepValue(const std::vector<double>& aucs, const std::vector<std::string>& values,
+                             const std::string& paper_value);
+
+/// \brief C and γ from a subject-grouped grid search on `train`, cached by `cache_key`. Ties within
+/// kCriterionTieTolerance go to the smallest C, then the smallest γ (classify/training.h).
 SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorSet& train,
-                                 const std::string& cache_key);
+                                 const std::string& cache_key, GridChoice* choice = nullptr);
 
 /// \brief C and γ of every experiment: one subject-grouped search on the fit part (validation subjects
 /// held out) of the training set's CPC descriptors at the configured [descriptor] (the paper's), cached.
-SvmOptions DefaultHyperParameters(const ExperimentSetup& setup);
+SvmOptions DefaultHyperParameters(const ExperimentSetup& setup, GridChoice* choice = nullptr);
 
 /// \brief Scores of every (candidate, view) of `test` under a model trained on `train` with `svm`
 /// (grid search off: C and γ as given), the model cached by `cache_key`.
@@ -83,7 +107,8 @@ void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup
 
 /// \brief "a,b,c" -> {"a","b","c"} (trimmed, empties dropped).
 std::vector<std::string> SplitList(const std::string& text);
-/// \brief A markdown table of rows' fixed columns (method, split, setting, P, R, F, AUC).
+/// \brief A markdown table of rows' fixed columns (method, split, setting, P, R, F, AUC); breakdown
+/// rows (a `breakdown` column, experiments/breakdowns.h) are left out.
 std::string MetricsMarkdown(const std::vector<MetricsRow>& rows);
 /// \brief Formats a value with 3 decimals (NaN as "n/a").
 std::string Fixed3(double value);

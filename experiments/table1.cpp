@@ -5,7 +5,7 @@
 #include <functional>
 
 #include "core/log.h"
-#include "experiments/pipeline.h"
+#include "experiments/breakdowns.h"
 
 namespace cylhon {
 namespace {
@@ -46,28 +46,41 @@ void RunTable1(const ExperimentContext& context) {
   };
 
   // C and γ: one subject-grouped search on the fit part at the paper's configuration, reused.
-  const SvmOptions svm = DefaultHyperParameters(setup);
+  GridChoice grid;
+  const SvmOptions svm = DefaultHyperParameters(setup, &grid);
 
   std::vector<MetricsRow> rows;
   Config chosen_config = context.config;  // the paper's values, replaced axis by axis by the best ones
   std::string chosen_text;
   SweepShard sweep(context);
+  bool any_tie = false;
   for (const Axis& axis : axes) {
-    double best_auc = -1;
-    std::string best_value = binding.FormatKey(setup.descriptor, axis.key);
+    const std::string paper_value = binding.FormatKey(setup.descriptor, axis.key);
+    std::vector<std::string> values;  // computed here, as given
+    std::vector<std::string> formatted;  // as [descriptor] formats them, to find the paper's
+    std::vector<double> aucs;
     for (const std::string& value : axis.values) {
       if (!sweep.Owns()) continue;
       Config one = context.config;
       one.Set("descriptor." + axis.key + "=" + value);
-      const double auc = ValidationAuc(setup, binding.Parse(one), svm, &rows, axis.key + "=" + value);
-      if (auc > best_auc + 1e-12) {
-        best_auc = auc;
-        best_value = value;
-      }
+      const DescriptorOptions options = binding.Parse(one);
+      aucs.push_back(ValidationAuc(setup, options, svm, &rows, axis.key + "=" + value));
+      values.push_back(value);
+      formatted.push_back(binding.FormatKey(options, axis.key));
+    }
+    const SweepChoice choice = ChooseSweepValue(aucs, formatted, paper_value);
+    if (choice.index < 0) continue;  // a shard that owns no point of this axis
+    const std::string& best_value = values[choice.index];
+    std::string tie_text = "—";
+    if (choice.tied.size() > 1) {
+      any_tie = true;
+      tie_text.clear();
+      for (size_t i : choice.tied) tie_text += (tie_text.empty() ? "" : ", ") + values[i];
+      tie_text += choice.paper_among_tied ? " → the paper's" : " → the first listed";
     }
     chosen_config.Set("descriptor." + axis.key + "=" + best_value);
-    chosen_text += "| " + axis.key + " | " + binding.FormatKey(setup.descriptor, axis.key) + " | " +
-                   best_value + " | " + Fixed3(best_auc) + " |\n";
+    chosen_text += "| " + axis.key + " | " + paper_value + " | " + best_value + " | " +
+                   Fixed3(aucs[choice.index]) + " | " + tie_text + " |\n";
   }
   if (!context.shard.IsWhole()) {  // the choice needs every point: the final run without --shard makes it
     WriteResults(context, setup, rows, {}, "", "");
@@ -77,12 +90,20 @@ void RunTable1(const ExperimentContext& context) {
 
   // Final models on the whole training set; report on every test set.
   std::string test_table, verdict;
+  std::vector<MetricsRow> breakdown_rows;
+  std::vector<DifficultyLabels> labels;
+  for (const std::string& split : SplitList(setup.experiment.test_datasets))
+    labels.push_back(ReadDifficultyLabels(setup.experiment, split));
   for (const auto& [setting, options] :
        std::vector<std::pair<std::string, DescriptorOptions>>{{"chosen", chosen}, {"paper-table1", setup.descriptor}}) {
     const DescriptorSet train = SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
-    for (const std::string& split : SplitList(setup.experiment.test_datasets)) {
+    const std::vector<std::string> splits = SplitList(setup.experiment.test_datasets);
+    for (size_t s = 0; s < splits.size(); ++s) {
+      const std::string& split = splits[s];
       const DescriptorSet test = SelectViews(CachedDescriptors(setup, split, options), false);
       const auto scores = TrainAndScore(setup, train, test, svm, "train|" + binding.Format(options));
+      const auto broken_down = BreakdownRows(setup, scores, labels[s], "cylhon", split, setting);
+      breakdown_rows.insert(breakdown_rows.end(), broken_down.begin(), broken_down.end());
       rows.push_back(Summarise(setup, scores, "cylhon", split, setting));
       const MetricsRow& row = rows.back();
       if (split == "test_hard") {
@@ -94,17 +115,28 @@ void RunTable1(const ExperimentContext& context) {
     }
   }
 
+  rows.insert(rows.end(), breakdown_rows.begin(), breakdown_rows.end());
+  std::vector<BreakdownColumn> columns;
+  for (const std::string& split : SplitList(setup.experiment.test_datasets))
+    columns.push_back({"cylhon", split, "paper-table1", split});
   const std::string table =
       "# Table 1 — descriptor parameters (chosen on a subject-disjoint validation split of `" +
       setup.experiment.train_dataset + "`)\n\n"
       "Each parameter is swept with the others at the paper's values; the value with the best validation "
-      "AUC is kept. C = " + std::to_string(svm.c) + ", γ = " + std::to_string(svm.gamma) +
-      " (subject-grouped cross-validation on the fit part, at the paper's configuration).\n\n"
-      "| parameter | paper | ours (chosen) | validation AUC |\n|---|---|---|---|\n" + chosen_text +
+      "AUC is kept; AUCs equal when rounded to " + TieToleranceText() + " are a tie, which goes to "
+      "the paper's value when it is among the tied, else to the first value listed (" +
+      (any_tie ? "ties occurred: see the last column" : "no tie occurred") + "). C = " +
+      std::to_string(svm.c) + ", γ = " + std::to_string(svm.gamma) +
+      " (subject-grouped cross-validation on the fit part, at the paper's configuration; " +
+      grid.Describe() + ").\n\n"
+      "| parameter | paper | ours (chosen) | validation AUC | tied values → choice |\n"
+      "|---|---|---|---|---|\n" + chosen_text +
       "\n## Test sets (§3.1: the paper's hard set gives P 0.97, R 0.97, F 0.97)\n\n"
       "| split | configuration | paper P / R / F | ours P / R / F | ours AUC |\n|---|---|---|---|---|\n" +
       test_table + "\nTarget: F ≥ 0.97 on test_hard.\n\n" + verdict +
-      "\nAll rows, with 95 % bootstrap intervals, are in metrics.csv (validation rows: the sweep).\n";
+      "\nAll rows, with 95 % bootstrap intervals, are in metrics.csv (validation rows: the sweep).\n\n"
+      "Breakdown of the paper's configuration (paper-table1).\n\n" +
+      BreakdownMarkdown(rows, columns, labels);
   WriteResults(context, setup, rows, {}, table, "");
 }
 

@@ -23,7 +23,8 @@
 #include "core/log.h"
 #include "core/rng.h"
 #include "experiments/cache_entry.h"
-#include "experiments/pipeline.h"
+#include "experiments/breakdowns.h"
+#include "experiments/verdicts.h"
 #include "io/calibration_file.h"
 #include "io/oni.h"
 #include "io/recording.h"
@@ -179,10 +180,15 @@ void RunTable2(const ExperimentContext& context) {
   const BaselineOptions options = BaselineOptionsBinding().Parse(context.config);
   const std::string scenes = options.scenes_dataset;
   const auto& binding = DescriptorOptionsBinding();
-  std::vector<MetricsRow> rows;
+  std::vector<MetricsRow> rows, breakdown_rows;
   std::vector<LabelledRoc> curves;
+  const std::vector<DifficultyLabels> labels = {ReadDifficultyLabels(setup.experiment, scenes)};
   auto add = [&](const ExperimentSetup& at, const std::vector<CandidateScore>& scores,
                  const std::string& method, const std::string& setting, bool curve) -> MetricsRow& {
+    for (MetricsRow& row : BreakdownRows(at, scores, labels[0], method, scenes, setting)) {
+      row.Add("threshold", at.eval.threshold);
+      breakdown_rows.push_back(row);
+    }
     rows.push_back(Summarise(at, scores, method, scenes, setting));
     rows.back().Add("threshold", at.eval.threshold);
     spdlog::info("table2 {} {}: P {:.3f} R {:.3f} F {:.3f} AUC {:.3f}", method, setting,
@@ -194,7 +200,8 @@ void RunTable2(const ExperimentContext& context) {
   // Ours: the paper's configuration, trained on the whole training set as in table1.
   const DescriptorSet train = SelectViews(
       CachedDescriptors(setup, setup.experiment.train_dataset, setup.descriptor), false);
-  const SvmOptions svm = DefaultHyperParameters(setup);
+  GridChoice grid;
+  const SvmOptions svm = DefaultHyperParameters(setup, &grid);
   SvmOptions final_svm = svm;
   final_svm.probability = setup.svm.probability;
   const auto ours = TrainAndScore(
@@ -233,8 +240,10 @@ void RunTable2(const ExperimentContext& context) {
                pcl_setup.eval.threshold, pcl_fit_f1);
 
   std::vector<MetricsRow> hog_sc, pcl_sc;
+  std::vector<std::vector<CandidateScore>> hog_sc_scores;
   for (int k = 0; k < test.kinects; ++k) {
-    hog_sc.push_back(add(hog_setup, MethodScores(test, test.hog, k), "HOG-SC",
+    hog_sc_scores.push_back(MethodScores(test, test.hog, k));
+    hog_sc.push_back(add(hog_setup, hog_sc_scores.back(), "HOG-SC",
                          "kinect" + std::to_string(k + 1), true));
   }
   rows.push_back(MeanRow(hog_sc, "HOG-SC", scenes));
@@ -271,6 +280,21 @@ void RunTable2(const ExperimentContext& context) {
                                       global_final, name + "-train|" + train_key);
     global_rows[name] = add(setup, scores, name, "svm", true);
   }
+
+  // The paper's claim: ours beats HOG-SC (each Kinect: the mean of Kinects is not one method's
+  // scores) and HOG-CC, on the same CPC candidates, each at its own threshold.
+  std::vector<ClaimVerdict> verdicts;
+  const ComparedMethod ours_method{"cylhon", &ours, setup.eval.threshold};
+  for (int k = 0; k < test.kinects; ++k) {
+    const std::string name = "HOG-SC kinect" + std::to_string(k + 1);
+    const auto pair = CompareOnSameCandidates(setup, "ours > " + name, scenes, ours_method,
+                                              {name, &hog_sc_scores[k], hog_setup.eval.threshold});
+    verdicts.insert(verdicts.end(), pair.begin(), pair.end());
+  }
+  const auto cc_pair = CompareOnSameCandidates(setup, "ours > HOG-CC", scenes, ours_method,
+                                               {"HOG-CC", &hog_cc_scores, hog_setup.eval.threshold});
+  verdicts.insert(verdicts.end(), cc_pair.begin(), cc_pair.end());
+  rows.insert(rows.end(), breakdown_rows.begin(), breakdown_rows.end());
 
   // The disagreement sheet (Fig. 12): scenes where our decision on the person differs from HOG's.
   std::map<int64_t, double> ours_by_candidate;
@@ -317,7 +341,7 @@ void RunTable2(const ExperimentContext& context) {
       Fixed3(hog_setup.eval.threshold) + " (F " + Fixed3(hog_fit_f1) + " there), PCL people " +
       Fixed3(pcl_setup.eval.threshold) + " (F " + Fixed3(pcl_fit_f1) +
       "). Ours, ESF and VFH: SVM probability >= " + Fixed3(setup.eval.threshold) +
-      ".\n\n"
+      "; C, γ of ours: " + grid.Describe() + ".\n\n"
       "| method | paper P / R / F | ours P / R / F | ours AUC |\n|---|---|---|---|\n" +
       PaperRow("ours (cylhon)", "0.99 / 0.86 / 0.92", &ours_row) +
       PaperRow("HOG-SC (mean of Kinects)", "0.93 / 0.22 / 0.36", &hog_sc_mean) +
@@ -332,8 +356,15 @@ void RunTable2(const ExperimentContext& context) {
       "PCL counts) is in metrics.csv; ROC curves in roc.png; scenes where the methods disagree in "
       "sheet.png "
       "(green: true detection, red: false).\n\n" +
-      MetricsMarkdown(rows);
+      MetricsMarkdown(rows) + "\n" + VerdictsMarkdown(verdicts, setup) +
+      "\nHOG-SC is compared Kinect by Kinect (the paper's HOG-SC row is their mean, which is not "
+      "one method's scores to pair).\n\n" +
+      BreakdownMarkdown(rows,
+                        {{"cylhon", scenes, "paper-table1", "ours"},
+                         {"HOG-CC", scenes, "any kinect", "HOG-CC"}},
+                        labels);
   WriteResults(context, setup, rows, curves, table, "Table 2 — complex scenes (" + scenes + ")");
+  WriteVerdicts(context, setup, verdicts);
   // run.ini has the shared sections; the baselines' own settings and chosen thresholds go beside
   // it.
   WriteTextFileAtomically(

@@ -67,6 +67,23 @@ std::vector<size_t> TrainingRows(const DescriptorSet& set) {
   return rows;
 }
 
+std::vector<size_t> TiedForBest(const std::vector<double>& values, double tolerance) {
+  CYLHON_CHECK(tolerance > 0.0);
+  std::vector<size_t> tied;
+  long long best = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (std::isnan(values[i])) continue;
+    const long long rounded = std::llround(values[i] / tolerance);
+    if (tied.empty() || rounded > best) {
+      tied.assign(1, i);
+      best = rounded;
+    } else if (rounded == best) {
+      tied.push_back(i);
+    }
+  }
+  return tied;
+}
+
 GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>& rows,
                             const SvmOptions& options, uint64_t seed, int threads) {
   std::vector<std::string> groups;
@@ -159,19 +176,25 @@ GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>&
   for (std::thread& thread : workers) thread.join();
   if (failure) std::rethrow_exception(failure);
 
-  result.criterion = -1.0;
-  for (const GridPoint& point : result.points) {
-    if (!std::isnan(point.criterion) && point.criterion > result.criterion) {
-      result.criterion = point.criterion;
-      result.c = point.c;
-      result.gamma = point.gamma;
-    }
-  }
-  if (result.criterion < 0.0) {
+  std::vector<double> criteria;
+  for (const GridPoint& point : result.points) criteria.push_back(point.criterion);
+  const std::vector<size_t> tied = TiedForBest(criteria);
+  if (tied.empty()) {
     throw Error(
         "[svm] grid_search: no grid point gave a defined criterion (does the training data "
         "hold both classes?)");
   }
+  // The tie rule (training.h): the smallest C, then the smallest γ.
+  size_t chosen = tied.front();
+  for (size_t i : tied) {
+    const GridPoint& point = result.points[i];
+    const GridPoint& best = result.points[chosen];
+    if (point.c < best.c || (point.c == best.c && point.gamma < best.gamma)) chosen = i;
+  }
+  result.c = result.points[chosen].c;
+  result.gamma = result.points[chosen].gamma;
+  result.criterion = result.points[chosen].criterion;
+  result.tied = static_cast<int>(tied.size());
   return result;
 }
 

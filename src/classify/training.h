@@ -23,10 +23,24 @@ struct GridPoint {
   double criterion = 0.0;  // AUC or F1 over the pooled held-out predictions
 };
 
+/// \brief Criteria that agree when rounded to this many units are a tie: on a saturated set the
+/// cross-validated (or validation) AUCs differ only by float noise around 1.0000, and the choice
+/// must not follow that noise.
+constexpr double kCriterionTieTolerance = 1e-4;
+
+/// \brief Indices of `values` tied for the best: those whose value rounded to a multiple of
+/// `tolerance` equals the largest rounded value (NaN never ties); empty when all are NaN.
+std::vector<size_t> TiedForBest(const std::vector<double>& values,
+                                double tolerance = kCriterionTieTolerance);
+
 struct GridSearchResult {
-  double c = 0.0;  // the best point (the first in grid order among equals)
+  // The best point. Points whose criteria tie within kCriterionTieTolerance (TiedForBest) are
+  // broken by the stated rule: the smallest C, then the smallest γ — the most regularised, smoothest
+  // of the equally good models — never by float noise or grid order.
+  double c = 0.0;
   double gamma = 0.0;
-  double criterion = 0.0;
+  double criterion = 0.0;  // the chosen point's criterion (unrounded)
+  int tied = 1;            // grid points tied for the best (1: no tie)
   int folds = 0;                  // folds actually used (at most the number of subjects)
   std::vector<GridPoint> points;  // every point, in grid order (C outer, γ inner)
 };

@@ -59,6 +59,11 @@ int RunTrain(const CommandContext& context) {
     }
     std::printf("grid search: %zu points, %d subject-grouped folds, best %s %.4f\n",
                 summary.grid.points.size(), summary.grid.folds, criterion, summary.grid.criterion);
+    if (summary.grid.tied > 1) {
+      std::printf("grid search: %d points tied within %g, broken by the smallest C, then the "
+                  "smallest gamma\n",
+                  summary.grid.tied, kCriterionTieTolerance);
+    }
   }
   const std::string gamma_text = options.kernel == SvmKernel::kRbf
                                      ? ", gamma " + std::to_string(summary.gamma)

@@ -39,6 +39,55 @@ Interval PairedBootstrapDifference(const std::vector<double>& scores_a,
   return interval;
 }
 
+namespace {
+
+// Members of each cluster, by method.
+std::vector<std::vector<size_t>> Members(const ClusteredScores& method, size_t clusters) {
+  CYLHON_CHECK(method.scores.size() == method.is_human.size() &&
+               method.cluster.size() == method.is_human.size());
+  std::vector<std::vector<size_t>> members(clusters);
+  for (size_t i = 0; i < method.cluster.size(); ++i) {
+    CYLHON_CHECK(method.cluster[i] < clusters);
+    members[method.cluster[i]].push_back(i);
+  }
+  return members;
+}
+
+}  // namespace
+
+Interval PairedClusterBootstrapDifference(const ClusteredScores& a, const ClusteredScores& b,
+                                          size_t clusters, const Statistic& statistic,
+                                          int replicates, uint64_t seed, double level) {
+  CYLHON_CHECK(level > 0.0 && level < 1.0);
+  const auto members_a = Members(a, clusters), members_b = Members(b, clusters);
+  Interval interval;
+  interval.value = statistic(a.scores, a.is_human) - statistic(b.scores, b.is_human);
+  interval.low = interval.high = interval.value;
+  if (replicates <= 0 || clusters == 0) return interval;
+  Rng rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, clusters - 1);
+  std::vector<double> scores_a, scores_b, differences;
+  std::vector<bool> truth_a, truth_b;
+  differences.reserve(replicates);
+  for (int replicate = 0; replicate < replicates; ++replicate) {
+    scores_a.clear(), scores_b.clear(), truth_a.clear(), truth_b.clear();
+    for (size_t i = 0; i < clusters; ++i) {
+      const size_t drawn = pick(rng);  // one draw for both methods: the pairing
+      for (size_t item : members_a[drawn])
+        scores_a.push_back(a.scores[item]), truth_a.push_back(a.is_human[item]);
+      for (size_t item : members_b[drawn])
+        scores_b.push_back(b.scores[item]), truth_b.push_back(b.is_human[item]);
+    }
+    const double difference = statistic(scores_a, truth_a) - statistic(scores_b, truth_b);
+    if (!std::isnan(difference)) differences.push_back(difference);
+  }
+  if (differences.empty()) return interval;
+  std::sort(differences.begin(), differences.end());
+  interval.low = Quantile(differences, 0.5 * (1.0 - level));
+  interval.high = Quantile(differences, 1.0 - 0.5 * (1.0 - level));
+  return interval;
+}
+
 std::string Verdict(const Interval& difference) {
   if (difference.low > 0) return "holds";
   if (difference.high < 0) return "reversed";

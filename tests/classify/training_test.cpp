@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -154,6 +155,40 @@ TEST(Training, SeparableProblemGeneralisesToHeldOutSubjects) {
   }
   EXPECT_GE(right, 38) << "accuracy " << right << "/40";
   EXPECT_GE(fronts_right, humans - 1) << "orientation " << fronts_right << "/" << humans;
+}
+
+TEST(GridTies, RoundedToTheToleranceNaNNever) {
+  // 0.99996 and 1.0 round to the same 1e-4 unit; 0.99994 does not; NaN never ties.
+  EXPECT_EQ(TiedForBest({0.99996, 1.0, 0.9, NAN, 0.99994}), (std::vector<size_t>{0, 1}));
+  EXPECT_EQ(TiedForBest({0.5, 0.7}), (std::vector<size_t>{1}));
+  EXPECT_TRUE(TiedForBest({NAN, NAN}).empty());
+  EXPECT_EQ(TiedForBest({0.91, 0.92, 0.89}, 0.05), (std::vector<size_t>{0, 1, 2}));  // all 18 units
+}
+
+// A problem every grid point separates perfectly: the criteria tie at 1.0000, and the stated rule
+// (smallest C, then smallest γ) picks the point, not the float noise or the grid's order.
+TEST(GridTies, ATieGoesToTheSmallestCThenTheSmallestGamma) {
+  const DescriptorSet train = MakeProblem(21, 4, 3, "tie_", 0.05);
+  SvmOptions options;
+  options.c_grid = "16, 1, 4";  // not in increasing order: the rule, not the order, decides
+  options.gamma_grid = "0.5, 0.125";
+  options.folds = 2;
+  const GridSearchResult result = GridSearch(train, TrainingRows(train), options, 3);
+  std::vector<double> criteria;
+  for (const GridPoint& point : result.points) criteria.push_back(point.criterion);
+  const std::vector<size_t> tied = TiedForBest(criteria);
+  ASSERT_GT(tied.size(), 1u) << "the constructed problem should tie";
+  EXPECT_EQ(result.tied, static_cast<int>(tied.size()));
+  double smallest_c = INFINITY, smallest_gamma = INFINITY;
+  for (size_t i : tied) smallest_c = std::min(smallest_c, result.points[i].c);
+  for (size_t i : tied)
+    if (result.points[i].c == smallest_c) smallest_gamma = std::min(smallest_gamma, result.points[i].gamma);
+  EXPECT_EQ(result.c, smallest_c);
+  EXPECT_EQ(result.gamma, smallest_gamma);
+  if (tied.size() == result.points.size()) {  // all tie: the corner of the grid
+    EXPECT_EQ(result.c, 1.0);
+    EXPECT_EQ(result.gamma, 0.125);
+  }
 }
 
 TEST(Training, SameSeedSameModel) {

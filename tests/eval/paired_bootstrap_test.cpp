@@ -81,3 +81,45 @@ TEST(PairedBootstrap, SameSeedSameInterval) {
 
 }  // namespace
 }  // namespace cylhon
+
+namespace cylhon {
+namespace {
+
+// The cluster bootstrap with one item per cluster is the item bootstrap: the same draws.
+TEST(PairedClusterBootstrap, OneItemPerClusterIsThePairedBootstrap) {
+  const Items items = MakeItems(80, 8);
+  ClusteredScores a{items.good, items.is_human, {}}, b{items.poor, items.is_human, {}};
+  for (size_t i = 0; i < items.is_human.size(); ++i) a.cluster.push_back(i), b.cluster.push_back(i);
+  const Interval clustered =
+      PairedClusterBootstrapDifference(a, b, items.is_human.size(), kAuc, 300, 9);
+  const Interval plain =
+      PairedBootstrapDifference(items.good, items.poor, items.is_human, kAuc, 300, 9);
+  EXPECT_EQ(clustered.value, plain.value);
+  EXPECT_EQ(clustered.low, plain.low);
+  EXPECT_EQ(clustered.high, plain.high);
+}
+
+// Max-SPC (one score per cluster, the best of its views) against SPC (every view): views that
+// are each worse than the cluster's best leave the difference positive; identical lists give 0.
+TEST(PairedClusterBootstrap, ClustersCarryAllTheirViews) {
+  const Items items = MakeItems(60, 10);
+  ClusteredScores best{items.good, items.is_human, {}}, views;
+  for (size_t i = 0; i < items.is_human.size(); ++i) {
+    best.cluster.push_back(i);
+    for (int view = 0; view < 3; ++view) {  // humans' views lower, objects' views as high
+      views.scores.push_back(items.is_human[i] ? items.good[i] - 1.5 * (view + 1) : items.good[i]);
+      views.is_human.push_back(items.is_human[i]);
+      views.cluster.push_back(i);
+    }
+  }
+  const Interval d = PairedClusterBootstrapDifference(best, views, 60, kAuc, 300, 12);
+  EXPECT_GT(d.value, 0.0);
+  EXPECT_EQ(Verdict(d), "holds");
+  const Interval same = PairedClusterBootstrapDifference(views, views, 60, kAuc, 300, 12);
+  EXPECT_EQ(same.low, 0.0);
+  EXPECT_EQ(same.high, 0.0);
+  EXPECT_EQ(Verdict(same), "not resolved at this size");
+}
+
+}  // namespace
+}  // namespace cylhon

@@ -5,9 +5,11 @@
 // `make reproduce`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <Eigen/Geometry>
@@ -97,6 +99,32 @@ CandidateSet MakeSet(uint64_t seed, int subjects, int per_subject, const std::st
   return set;
 }
 
+// labels.csv of a MakeSet recording: its people, walking (even frames) or sitting (odd), visible
+// 0.95 (frames < `frames` / 2) or 0.5; objects have no difficulty rows (breakdowns need none).
+void WriteDifficultyLabels(const std::string& path, int subjects, int per_subject, const std::string& prefix) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::ofstream file(path);
+  file << "session,frame,class,subject,frontal_deg,split,x_m,y_m,radius_m,height_m,pose,visible_fraction,"
+          "nearest_object_m\n";
+  const int frames = subjects * per_subject;
+  for (int frame = 0; frame < frames; ++frame) {
+    file << "s," << frame << ",human," << prefix << "person" << frame / per_subject << ",0,test,0,0,0.3,1.7,"
+         << (frame % 2 == 0 ? "walking" : "sitting") << "," << (frame < frames / 2 ? 0.95 : 0.5) << ",inf\n";
+  }
+}
+
+std::vector<std::vector<std::string>> CsvRows(const std::string& path) {
+  std::ifstream file(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(file, line);) {
+    std::stringstream fields(line);
+    rows.emplace_back();
+    for (std::string field; std::getline(fields, field, ',');) rows.back().push_back(field);
+    if (!line.empty() && line.back() == ',') rows.back().push_back("");
+  }
+  return rows;
+}
+
 std::string Cylhon(const std::string& experiment) {
   return std::string(CYLHON_BINARY) + " experiment " + experiment;
 }
@@ -106,6 +134,7 @@ TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
   const std::string work = dir.File("work");
   WriteCandidates(work + "/candidates/train.h5", MakeSet(11, 8, 5, "train_"));
   WriteCandidates(work + "/candidates/test_hard.h5", MakeSet(12, 4, 5, "test_"));
+  WriteDifficultyLabels(work + "/recordings/test_hard/labels.csv", 4, 5, "test_");
   const std::string common = " --quiet --set experiment.work_dir=" + work +
                              " --set experiment.test_datasets=test_hard --set eval.bootstrap_replicates=50"
                              " --set svm.c_grid=1,16 --set svm.gamma_grid=log2:-7:-7:1 --set svm.folds=2"
@@ -131,13 +160,47 @@ TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
   for (std::string field; std::getline(fields, field, ',');) values.push_back(field);
   ASSERT_GE(values.size(), 7u);
   EXPECT_GT(std::stod(values[6]), 0.95) << row;
+  // Breakdowns (issue 15): per pose family and visibility bin, the people of the group plus every
+  // object; counts from labels.csv (20 people, 10 walking, 10 sitting, 10 at 0.95, 10 at 0.5).
+  const auto fig9 = CsvRows(dir.File("results/fig9/metrics.csv"));
+  ASSERT_FALSE(fig9.empty());
+  const auto column = [&](const std::string& name) {
+    return std::find(fig9[0].begin(), fig9[0].end(), name) - fig9[0].begin();
+  };
+  const size_t breakdown = column("breakdown"), group = column("group"), people = column("people"),
+               objects = column("objects");
+  ASSERT_LT(people, fig9[0].size());
+  std::map<std::string, std::string> people_of;
+  for (size_t r = 1; r < fig9.size(); ++r) {
+    const auto& row = fig9[r];
+    if (row.size() <= people || row[breakdown].empty() || row[2] != "radius_m=0.5") continue;
+    people_of[row[breakdown] + "=" + row[group]] = row[people];
+    EXPECT_EQ(row[objects], "20") << "every object in every subset";
+  }
+  EXPECT_EQ(people_of, (std::map<std::string, std::string>{{"pose=sitting", "10"}, {"pose=walking", "10"},
+                                                           {"visibility=0.4-0.6", "10"}, {"visibility=>=0.9", "10"}}));
+  // Verdicts: the paper's R = 0.5 against 0.4, AUC and F, on the same 40 candidates.
+  const auto verdicts = CsvRows(dir.File("results/fig9/verdicts.csv"));
+  ASSERT_EQ(verdicts.size(), 3u);
+  EXPECT_EQ(verdicts[1][0], "R = 0.5 > 0.4");
+  EXPECT_EQ(verdicts[1][4], "auc");
+  EXPECT_EQ(verdicts[2][4], "f1");
+  EXPECT_EQ(verdicts[1][10], "40");
+  std::stringstream fig9_table;
+  fig9_table << std::ifstream(dir.File("results/fig9/table.md")).rdbuf();
+  EXPECT_NE(fig9_table.str().find("| pose | walking | 10 |"), std::string::npos) << fig9_table.str();
+  EXPECT_NE(fig9_table.str().find("| R = 0.5 > 0.4 | test_hard |"), std::string::npos) << fig9_table.str();
   // A rerun recomputes nothing: the descriptor and model caches are reused, results are identical.
-  std::stringstream first;
+  std::stringstream first, first_verdicts;
+  first_verdicts << std::ifstream(dir.File("results/fig9/verdicts.csv")).rdbuf();
   first << std::ifstream(dir.File("results/fig9/metrics.csv")).rdbuf();
   ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + common + " --out " + dir.File("results/fig9"), &output), 0) << output;
   std::stringstream second;
   second << std::ifstream(dir.File("results/fig9/metrics.csv")).rdbuf();
   EXPECT_EQ(first.str(), second.str());
+  std::stringstream second_verdicts;
+  second_verdicts << std::ifstream(dir.File("results/fig9/verdicts.csv")).rdbuf();
+  EXPECT_EQ(first_verdicts.str(), second_verdicts.str());
 }
 
 // --shard K/N splits the sweep points; the shards write no results, and the final run finds every
