@@ -128,7 +128,9 @@ std::string BreakdownMarkdown(const std::vector<MetricsRow>& rows,
       "`visible_fraction`: <0.4, 0.4-0.6, 0.6-0.8, 0.8-0.9, >=0.9 (lower bounds inclusive); pose "
       "families from labels.csv `pose`, every BVH pose counted as one family `bvh`. All "
       "settings, with P, R and intervals, are in metrics.csv (columns breakdown, group, "
-      "people).\n\n";
+      "people). A subset's precision, hence its F, sets every false positive against fewer people "
+      "than the whole set does, so it is below the whole set's: compare groups with each other "
+      "(recall and AUC say which people are hard).\n\n";
   if (keys.empty()) return text + (notes.empty() ? "No breakdown rows.\n" : notes);
   text += "| breakdown | group |";
   std::string rule = "|---|---|";
