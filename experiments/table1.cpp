@@ -1,6 +1,8 @@
 // Table 1 and §3.1: sweep each descriptor parameter around the paper's best values (one at a time),
 // choose each on a subject-disjoint validation split of the training data, then report the chosen
 // configuration and the paper's on the test sets. The test sets are never used to choose anything.
+// Validation AUCs equal to 1e-4 are a tie, broken in favour of the paper's value (ChooseSweepValue);
+// the test rows are also broken down by pose family and visibility bin (breakdowns.h).
 #include <cmath>
 #include <functional>
 
@@ -56,8 +58,8 @@ void RunTable1(const ExperimentContext& context) {
   bool any_tie = false;
   for (const Axis& axis : axes) {
     const std::string paper_value = binding.FormatKey(setup.descriptor, axis.key);
-    std::vector<std::string> values;  // computed here, as given
-    std::vector<std::string> formatted;  // as [descriptor] formats them, to find the paper's
+    std::vector<std::string> values;     // the values this process computed, as the config lists them
+    std::vector<std::string> formatted;  // the same as [descriptor] formats them, to find the paper's
     std::vector<double> aucs;
     for (const std::string& value : axis.values) {
       if (!sweep.Owns()) continue;
