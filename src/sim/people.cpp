@@ -58,12 +58,58 @@ Mesh ToMesh(const body::BodyMesh& body, const std::string& id) {
 
 }  // namespace
 
-PersonMeshes People::Build(const body::Subject& subject, const body::PoseSpec& pose) const {
+bool MeasureSeat(const Mesh& mesh, Seat* seat) {
+  if (mesh.vertices.empty()) return false;
+  Eigen::Vector3f low = mesh.vertices.front(), high = low;
+  for (const auto& v : mesh.vertices) low = low.cwiseMin(v), high = high.cwiseMax(v);
+  const Eigen::Vector3f size = high - low, middle = 0.5f * (low + high);
+  constexpr float kSeatTop = 0.7f;
+  constexpr int kRays = 7;
+  std::vector<float> heights;
+  Eigen::Vector2f sum = Eigen::Vector2f::Zero();
+  for (int i = 0; i < kRays; ++i)
+    for (int j = 0; j < kRays; ++j) {
+      const float x = middle.x() + size.x() * 0.5f * ((i + 0.5f) / kRays - 0.5f);
+      const float y = middle.y() + size.y() * (1.0f / 3.0f) * ((j + 0.5f) / kRays - 0.5f);
+      // The highest crossing of the vertical line through (x, y) below kSeatTop.
+      float top = -1;
+      for (const auto& tri : mesh.triangles) {
+        const Eigen::Vector3f& a = mesh.vertices[tri[0]];
+        const Eigen::Vector3f& b = mesh.vertices[tri[1]];
+        const Eigen::Vector3f& c = mesh.vertices[tri[2]];
+        const float d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+        if (std::abs(d) < 1e-12f) continue;
+        const float u = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / d;
+        const float v = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / d;
+        if (u < 0 || v < 0 || u + v > 1) continue;
+        const float z = a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z());
+        if (z < kSeatTop && z > top) top = z;
+      }
+      if (top > 0.2f) {
+        heights.push_back(top);
+        sum += Eigen::Vector2f(x, y);
+      }
+    }
+  if (heights.size() < kRays * kRays / 4) return false;
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  seat->height_m = heights[heights.size() / 2];
+  seat->centre = sum / static_cast<float>(heights.size());
+  return true;
+}
+
+PersonMeshes People::Build(const body::Subject& subject, const body::PoseSpec& pose,
+                           const Seat* seat) const {
   const body::BodyMesh body = model_->Build(subject, pose);
   PersonMeshes person;
   person.meshes.push_back(ToMesh(body, subject.id));
   const Eigen::Vector3f pelvis = body.bone_heads[model_->Bone("root")];
-  if (pose.family == body::PoseFamily::kSitting) {
+  if (pose.family == body::PoseFamily::kSitting && seat != nullptr) {
+    // The furniture's seat centre where the stool's would be, its front the person's.
+    Mesh furniture = *seat->mesh;
+    const Eigen::Vector3f shift(pelvis.x() - 0.08f - seat->centre.x(), -seat->centre.y(), 0.0f);
+    for (auto& v : furniture.vertices) v += shift;
+    person.meshes.push_back(std::move(furniture));
+  } else if (pose.family == body::PoseFamily::kSitting) {
     // A stool whose top is the seat the pose was solved for, under the buttocks.
     const float seat = static_cast<float>(pose.seat_height_m);
     person.meshes.push_back(MakeBox(subject.id + "/stool", {pelvis.x() - 0.28f, -0.22f, 0.0f},

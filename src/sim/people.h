@@ -20,6 +20,21 @@ struct PersonMeshes {
   double height_m = 0;       // top of the person above the floor
 };
 
+/// \brief A piece of furniture a seated person sits on instead of the stool: its mesh in the asset
+/// frame (front +x, footprint centred, on the floor) and where its seat is.
+struct Seat {
+  std::string asset_id;
+  std::shared_ptr<const Mesh> mesh;
+  double height_m = 0;                                  // top of the seat above the floor
+  Eigen::Vector2f centre = Eigen::Vector2f::Zero();     // seat centre in the asset frame (x, y)
+};
+
+/// \brief The seat of a chair, armchair or sofa mesh: vertical rays over the middle of its
+/// footprint (the inner half of its depth, the inner third of its width), the top hit below 0.7 m
+/// of each; height = their median, centre = their mean. False when fewer than a quarter of the
+/// rays find a surface there (no seat to sit on).
+bool MeasureSeat(const Mesh& mesh, Seat* seat);
+
 class People {
  public:
   /// \brief The body model of `data_dir` ("" = the build's unpacked copy), loaded once per folder.
@@ -35,8 +50,10 @@ class People {
   static std::vector<body::PoseSpec> SessionPoses(body::PoseFamily family, int frames,
                                                   double phase_per_frame, uint64_t seed);
 
-  /// \brief The person and props of one frame in the asset frame.
-  PersonMeshes Build(const body::Subject& subject, const body::PoseSpec& pose) const;
+  /// \brief The person and props of one frame in the asset frame. A seated person sits on `seat`
+  /// when one is given (the pose's seat_height_m should be its height), else on a stool.
+  PersonMeshes Build(const body::Subject& subject, const body::PoseSpec& pose,
+                     const Seat* seat = nullptr) const;
 
   const body::BodyModel& model() const { return *model_; }
 

@@ -42,10 +42,23 @@ const OptionsBinding<SceneOptions>& SceneOptionsBinding() {
               "adjacent clutter: smallest gap between its footprint and the subject's area (m)")
         .Real("adjacent_gap_max_m", &SceneOptions::adjacent_gap_max_m, 0.0, 5.0,
               "adjacent clutter: largest gap (m)")
+        .Int("extra_people_min", &SceneOptions::extra_people_min, 0, 8,
+             "human sessions: fewest further MakeHuman people in the room (placed like clutter; "
+             "labelled human)")
+        .Int("extra_people_max", &SceneOptions::extra_people_max, 0, 8,
+             "human sessions: most further MakeHuman people")
+        .Flag("clutter_in_object_sessions", &SceneOptions::clutter_in_object_sessions,
+              "clutter also in the sessions whose subject is an object (false: only around people, "
+              "so the object sessions keep one negative per frame)")
+        .Text("seat_ids", &SceneOptions::seat_ids,
+              "comma list of chair/armchair/sofa asset ids: a seated MakeHuman person sits on one "
+              "(drawn per session; its measured seat height sets the pose); empty: a stool")
         .Check([](const SceneOptions& o) {
           if (o.clutter_min > o.clutter_max) return std::string("clutter_min exceeds clutter_max");
           if (o.adjacent_gap_min_m > o.adjacent_gap_max_m)
             return std::string("adjacent_gap_min_m exceeds adjacent_gap_max_m");
+          if (o.extra_people_min > o.extra_people_max)
+            return std::string("extra_people_min exceeds extra_people_max");
           return std::string();
         });
     return b;
@@ -166,7 +179,8 @@ Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const
 
 std::vector<Placement> PlaceClutter(const SceneOptions& options,
                                     const std::vector<const AssetEntry*>& pool, int count,
-                                    double keep_out_radius_m, uint64_t seed) {
+                                    double keep_out_radius_m, uint64_t seed,
+                                    const std::vector<Placement>& occupied) {
   std::vector<const AssetEntry*> small;
   for (const AssetEntry* entry : pool) {
     if (0.5 * std::max(entry->width_m, entry->depth_m) <= options.clutter_max_radius_m) {
@@ -196,10 +210,12 @@ std::vector<Placement> PlaceClutter(const SceneOptions& options,
       const double clearance =
           adjacent ? options.adjacent_gap_min_m - 1e-9 : options.clutter_clearance_m;
       bool free = centre_distance >= keep_out_radius_m + candidate.radius_m + clearance;
-      for (const Placement& other : placed) {
-        free = free && std::hypot(candidate.x_m - other.x_m, candidate.y_m - other.y_m) >=
-                           candidate.radius_m + other.radius_m + options.clutter_clearance_m;
-      }
+      for (const std::vector<Placement>* others :
+           std::initializer_list<const std::vector<Placement>*>{&placed, &occupied})
+        for (const Placement& other : *others) {
+          free = free && std::hypot(candidate.x_m - other.x_m, candidate.y_m - other.y_m) >=
+                             candidate.radius_m + other.radius_m + options.clutter_clearance_m;
+        }
       if (free) {
         placed.push_back(candidate);
         break;
@@ -207,6 +223,36 @@ std::vector<Placement> PlaceClutter(const SceneOptions& options,
     }
   }
   return placed;
+}
+
+bool FindFreeSpot(const SceneOptions& options, double radius_m, double keep_out_radius_m,
+                  const std::vector<Placement>& occupied, uint64_t rng_seed, double* x_m,
+                  double* y_m) {
+  Rng rng(rng_seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const double r = options.clutter_area_radius_m * std::sqrt(unit(rng)), a = 2 * M_PI * unit(rng);
+    const double x = r * std::cos(a), y = r * std::sin(a);
+    bool free = r >= keep_out_radius_m + radius_m + options.clutter_clearance_m;
+    for (const Placement& other : occupied)
+      free = free && std::hypot(x - other.x_m, y - other.y_m) >=
+                         radius_m + other.radius_m + options.clutter_clearance_m;
+    if (free) {
+      *x_m = x, *y_m = y;
+      return true;
+    }
+  }
+  return false;
+}
+
+int AddPlacedMeshes(Scene* scene, const Placement& placement, const std::vector<Mesh>& meshes) {
+  const int first = static_cast<int>(scene->meshes.size());
+  for (Mesh mesh : meshes) {
+    PlaceMesh(&mesh, placement.yaw_deg, placement.x_m, placement.y_m, placement.girth_scale,
+              placement.height_scale);
+    scene->meshes.push_back(std::move(mesh));
+  }
+  return first;
 }
 
 }  // namespace cylhon

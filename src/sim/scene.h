@@ -38,6 +38,10 @@ struct SceneOptions {
   int adjacent_clutter = 0;  // of the clutter, this many stand right beside the subject's area
   double adjacent_gap_min_m = 0.02;  // gap between their footprint and the subject's area (m) ...
   double adjacent_gap_max_m = 0.35;  // ... drawn in [min, max]
+  int extra_people_min = 0;  // further MakeHuman people standing about in a human session ...
+  int extra_people_max = 0;  // ... drawn in [min, max] (several people in a room)
+  bool clutter_in_object_sessions = true;  // false: clutter only around people
+  std::string seat_ids;      // seated MakeHuman people sit on one of these (comma list); "" stool
 };
 const OptionsBinding<SceneOptions>& SceneOptionsBinding();
 
@@ -88,10 +92,21 @@ Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const
                    const std::vector<Mesh>* subject_meshes = nullptr);
 
 /// \brief Clutter placements from `pool` (entries with a footprint up to clutter_max_radius_m), not
-/// overlapping the disk keep_out_radius_m around the centre nor each other. May return fewer than
-/// asked when the area is full.
+/// overlapping the disk keep_out_radius_m around the centre, each other nor `occupied` (clearance
+/// apart). May return fewer than asked when the area is full.
 std::vector<Placement> PlaceClutter(const SceneOptions& options,
                                     const std::vector<const AssetEntry*>& pool, int count,
-                                    double keep_out_radius_m, uint64_t seed);
+                                    double keep_out_radius_m, uint64_t seed,
+                                    const std::vector<Placement>& occupied = {});
+
+/// \brief A free spot for a footprint of `radius_m` in the clutter area (the same rules as
+/// PlaceClutter's non-adjacent pieces), or false after 200 tries; `rng_seed` names the draws.
+bool FindFreeSpot(const SceneOptions& options, double radius_m, double keep_out_radius_m,
+                  const std::vector<Placement>& occupied, uint64_t rng_seed, double* x_m,
+                  double* y_m);
+
+/// \brief Appends `meshes` (asset frame) placed by `placement` to the scene; returns the index of
+/// the first.
+int AddPlacedMeshes(Scene* scene, const Placement& placement, const std::vector<Mesh>& meshes);
 
 }  // namespace cylhon

@@ -224,9 +224,10 @@ static std::string PoseLabel(const body::PoseSpec& pose) {
                                                : body::PoseFamilyName(pose.family);
 }
 
-std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
+std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetSource& assets,
                                       uint64_t run_seed, const People* people,
                                       const std::function<bool(SessionPlan*)>& accept) {
+  const AssetCatalog& catalog = assets.catalog();
   const DatasetOptions& dataset = options.dataset;
   const SceneOptions& scene = options.scene;
   const bool sh3d_people = dataset.people_source != PeopleSource::kMakeHuman;
@@ -235,13 +236,37 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
   if (dataset.human_captures > 0 && sh3d_people) humans = HumanPool(catalog, dataset);
   std::vector<body::PoseFamily> families;
   std::shared_ptr<const People> loaded;
-  if (dataset.human_captures > 0 && makehuman_people) {
+  const bool extra_people = dataset.human_captures > 0 && scene.extra_people_max > 0;
+  if (dataset.human_captures > 0 && (makehuman_people || extra_people)) {
     families = ParsePoseFamilies(SplitComma(dataset.makehuman_poses), "[dataset] makehuman_poses");
     if (people == nullptr) {
       loaded = People::Load(dataset.body_data_dir);
       people = loaded.get();
     }
   }
+  // The furniture seated people sit on, measured once.
+  std::vector<Seat> seats;
+  for (const std::string& id : SplitComma(options.scene.seat_ids)) {
+    Seat seat;
+    seat.asset_id = id;
+    try {
+      seat.mesh = assets.MeshOf(catalog.Get(id));
+    } catch (const Error& e) {
+      throw Error(std::string("[scene] seat_ids: ") + e.what());
+    }
+    if (!MeasureSeat(*seat.mesh, &seat) || seat.height_m < 0.3 || seat.height_m > 0.65)
+      throw Error("[scene] seat_ids: '" + id + "' has no seat between 0.30 and 0.65 m (found " +
+                  (seat.height_m > 0 ? std::to_string(seat.height_m) + " m" : "none") + ")");
+    seats.push_back(seat);
+  }
+  // A seated person's seat: one of `seats` drawn from `seed` (its height sets the poses), or none.
+  const auto choose_seat = [&](uint64_t seed, std::vector<body::PoseSpec>* poses) {
+    if (seats.empty() || poses->empty() || poses->front().family != body::PoseFamily::kSitting)
+      return Seat();
+    const Seat& seat = seats[seed % seats.size()];
+    for (body::PoseSpec& pose : *poses) pose.seat_height_m = seat.height_m;
+    return seat;
+  };
   size_t makehuman_sessions = 0;
   const size_t family_start =
       families.empty()
@@ -295,6 +320,7 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
           plan.poses = People::SessionPoses(
               family, std::min(fps, captures - k * fps), dataset.gait_phase_per_frame,
               SeedFor(run_seed, dataset.split + "/makehuman_pose/" + draws));
+          plan.seat = choose_seat(SeedFor(run_seed, dataset.split + "/seat/" + draws), &plan.poses);
         }
         Rng rng(SeedFor(run_seed, dataset.split + "/session/" + draws));
         std::uniform_real_distribution<double> unit(0, 1);
@@ -311,7 +337,8 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
         for (int f = 0; f < frames; ++f) {
           if (plan.makehuman) {
             // Body shape comes from the sliders: no scale jitter on MakeHuman people.
-            const PersonMeshes person = people->Build(plan.person, plan.poses[f]);
+            const PersonMeshes person =
+                people->Build(plan.person, plan.poses[f], plan.seat.mesh ? &plan.seat : nullptr);
             Placement placement;
             placement.asset_id = plan.person.id;
             placement.x_m = x, placement.y_m = y, placement.yaw_deg = WrapDeg(yaw);
@@ -333,20 +360,55 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
             y *= scene.subject_area_radius_m / r;
           }
         }
-        if (scene.clutter_max > 0 && !object_order.empty()) {
+        double subject_radius = 0;
+        for (const Placement& p : plan.frames)
+          subject_radius = std::max(subject_radius, p.radius_m);
+        std::vector<Placement> occupied;  // the further people's footprints
+        if (label_class == "human" && scene.extra_people_max > 0) {
+          // Drawn from their own stream, so the subject's and the clutter's draws stay as before.
+          Rng extra_rng(SeedFor(run_seed, dataset.split + "/extra_people/" + draws));
+          const int count = scene.extra_people_min +
+                            static_cast<int>(std::uniform_real_distribution<double>(0, 1)(extra_rng) *
+                                             (scene.extra_people_max - scene.extra_people_min + 1));
+          for (int j = 0; j < count; ++j) {
+            ExtraPerson extra;
+            // Their own index range of the people split's side: never the sessions' subjects.
+            extra.person = People::Subject(side, 1000000 + k * 8 + j);
+            const body::PoseFamily extra_family =
+                families[(family_start + k * 8 + j + 1) % families.size()];
+            std::vector<body::PoseSpec> extra_poses =
+                People::SessionPoses(extra_family, 1, 0.0, extra_rng());
+            extra.seat = choose_seat(extra_rng(), &extra_poses);
+            extra.pose = extra_poses.front();
+            const PersonMeshes meshes =
+                people->Build(extra.person, extra.pose, extra.seat.mesh ? &extra.seat : nullptr);
+            Placement placement;
+            placement.asset_id = extra.person.id;
+            placement.radius_m = meshes.radius_m;
+            placement.height_m = meshes.height_m;
+            placement.pose = PoseLabel(extra.pose);
+            placement.yaw_deg = 360.0 * std::uniform_real_distribution<double>(0, 1)(extra_rng);
+            if (!FindFreeSpot(scene, placement.radius_m,
+                              scene.subject_area_radius_m + subject_radius, occupied, extra_rng(),
+                              &placement.x_m, &placement.y_m))
+              break;  // the room is full
+            occupied.push_back(placement);
+            extra.frames.assign(plan.frames.size(), placement);
+            plan.extra_people.push_back(std::move(extra));
+          }
+        }
+        if (scene.clutter_max > 0 && !object_order.empty() &&
+            (label_class == "human" || scene.clutter_in_object_sessions)) {
           const int count =
               scene.clutter_min +
               static_cast<int>(unit(rng) * (scene.clutter_max - scene.clutter_min + 1));
-          double subject_radius = 0;
-          for (const Placement& p : plan.frames)
-            subject_radius = std::max(subject_radius, p.radius_m);
           std::vector<const AssetEntry*> clutter_pool;
           for (const AssetEntry* object : object_order) {
             if (plan.makehuman || object->id != entry->id) clutter_pool.push_back(object);
           }
           plan.clutter =
               PlaceClutter(scene, clutter_pool, count, scene.subject_area_radius_m + subject_radius,
-                           SeedFor(run_seed, dataset.split + "/clutter/" + draws));
+                           SeedFor(run_seed, dataset.split + "/clutter/" + draws), occupied);
         }
         if (!accept || accept(&plan)) break;
         if (attempt + 1 >= dataset.max_attempts) {
@@ -386,11 +448,40 @@ std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const st
   for (const SessionPlan& plan : plans) {
     for (size_t f = 0; f < plan.frames.size(); ++f) {
       row(plan, static_cast<int>(f), plan.label_class, plan.frames[f]);
+      for (const ExtraPerson& extra : plan.extra_people)
+        row(plan, static_cast<int>(f), "human", extra.frames[f]);
       for (const Placement& clutter : plan.clutter)
         row(plan, static_cast<int>(f), "object", clutter);
     }
   }
   return labels;
+}
+
+Scene ComposeFrame(const SessionPlan& plan, size_t frame, const SimulateOptions& options,
+                   const AssetSource& assets, const People* people, const Mesh& room,
+                   std::vector<int>* subject_props, std::vector<int>* extra_first) {
+  std::vector<Mesh> person;
+  if (plan.makehuman)
+    person =
+        people->Build(plan.person, plan.poses[frame], plan.seat.mesh ? &plan.seat : nullptr).meshes;
+  Scene scene = ComposeScene(options.scene, assets, plan.frames[frame], plan.clutter, &room,
+                             plan.makehuman ? &person : nullptr);
+  // The subject's props, after the room, the subject and the clutter: the stool and the box. A
+  // piece of furniture sat on is not one: it occludes and is near like any other object.
+  if (subject_props != nullptr) {
+    subject_props->clear();
+    if (!plan.seat.mesh)
+      for (size_t i = 1; i < person.size(); ++i)
+        subject_props->push_back(static_cast<int>(2 + plan.clutter.size() + i - 1));
+  }
+  if (extra_first != nullptr) extra_first->clear();
+  for (const ExtraPerson& extra : plan.extra_people) {
+    const int first = AddPlacedMeshes(
+        &scene, extra.frames[frame],
+        people->Build(extra.person, extra.pose, extra.seat.mesh ? &extra.seat : nullptr).meshes);
+    if (extra_first != nullptr) extra_first->push_back(first);
+  }
+  return scene;
 }
 
 void MeasureSession(SessionPlan* plan, const SimulateOptions& options, const AssetSource& assets,
@@ -399,25 +490,44 @@ void MeasureSession(SessionPlan* plan, const SimulateOptions& options, const Ass
   if (stride <= 0) return;
   const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
   const Mesh room = RoomMesh(options.scene);
-  for (size_t f = 0; f < plan->frames.size(); ++f) {
-    std::vector<Mesh> person;
-    if (plan->makehuman) person = people->Build(plan->person, plan->poses[f]).meshes;
-    const Scene scene = ComposeScene(options.scene, assets, plan->frames[f], plan->clutter, &room,
-                                     plan->makehuman ? &person : nullptr);
-    std::vector<int> props;  // after the room, the subject and the clutter
-    for (size_t i = 1; i < person.size(); ++i)
-      props.push_back(static_cast<int>(2 + plan->clutter.size() + i - 1));
-    const FrameDifficulty difficulty = MeasureDifficulty(scene, props, kinects, stride);
-    Placement& subject = plan->frames[f];
-    subject.visible_fraction = difficulty.visible_fraction;
-    subject.nearest_object_m = difficulty.nearest_object_m;
-    if (std::isinf(difficulty.nearest_object_m) && !plan->clutter.empty()) {
+  const auto measure = [&](Placement* subject, const FrameDifficulty& difficulty,
+                           const std::vector<const Placement*>& others) {
+    subject->visible_fraction = difficulty.visible_fraction;
+    subject->nearest_object_m = difficulty.nearest_object_m;
+    if (std::isinf(difficulty.nearest_object_m) && !others.empty()) {
       // No surface within the searched 0.5–1 m: a lower bound from the footprints.
       double gap = std::numeric_limits<double>::infinity();
-      for (const Placement& other : plan->clutter)
-        gap = std::min(gap, std::hypot(other.x_m - subject.x_m, other.y_m - subject.y_m) -
-                                other.radius_m - subject.radius_m);
-      subject.nearest_object_m = std::max(0.5, gap);
+      for (const Placement* other : others)
+        gap = std::min(gap, std::hypot(other->x_m - subject->x_m, other->y_m - subject->y_m) -
+                                other->radius_m - subject->radius_m);
+      subject->nearest_object_m = std::max(0.5, gap);
+    }
+  };
+  for (size_t f = 0; f < plan->frames.size(); ++f) {
+    std::vector<int> props, extra_first;
+    Scene scene = ComposeFrame(*plan, f, options, assets, people, room, &props, &extra_first);
+    // Every other placement of the frame: what "nearest object" and the footprint bound look at.
+    const auto others_of = [&](const Placement* self) {
+      std::vector<const Placement*> others;
+      for (const Placement& clutter : plan->clutter) others.push_back(&clutter);
+      if (self != &plan->frames[f]) others.push_back(&plan->frames[f]);
+      for (const ExtraPerson& extra : plan->extra_people)
+        if (&extra.frames[f] != self) others.push_back(&extra.frames[f]);
+      return others;
+    };
+    measure(&plan->frames[f], MeasureDifficulty(scene, props, kinects, stride),
+            others_of(&plan->frames[f]));
+    // Each further person the same way: it is the subject, the rest (the subject included) clutter.
+    for (size_t j = 0; j < plan->extra_people.size(); ++j) {
+      const int first = extra_first[j];
+      const int end = j + 1 < extra_first.size() ? extra_first[j + 1]
+                                                 : static_cast<int>(scene.meshes.size());
+      std::vector<int> extra_props;
+      if (!plan->extra_people[j].seat.mesh)
+        for (int m = first + 1; m < end; ++m) extra_props.push_back(m);
+      scene.subject_mesh = first;
+      Placement* self = &plan->extra_people[j].frames[f];
+      measure(self, MeasureDifficulty(scene, extra_props, kinects, stride), others_of(self));
     }
   }
 }
@@ -495,10 +605,7 @@ struct Writer {
                     const std::string& folder) const {
     std::vector<std::vector<OniFrame>> frames(kinects.size());
     for (size_t f = 0; f < plan.frames.size(); ++f) {
-      std::vector<Mesh> person;
-      if (plan.makehuman) person = people->Build(plan.person, plan.poses[f]).meshes;
-      const Scene scene = ComposeScene(options.scene, assets, plan.frames[f], plan.clutter, &room,
-                                       plan.makehuman ? &person : nullptr);
+      const Scene scene = ComposeFrame(plan, f, options, assets, people, room);
       const std::vector<KinectView> views = RenderAll(scene, plan.name + "/" + std::to_string(f));
       for (size_t k = 0; k < views.size(); ++k) {
         if (options.dataset.write_pcd) {
@@ -581,7 +688,8 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
                                                                     ? DefaultAssetCache()
                                                                     : options.dataset.asset_cache);
   std::shared_ptr<const People> people;
-  if (options.dataset.human_captures > 0 && options.dataset.people_source != PeopleSource::kSh3d)
+  if (options.dataset.human_captures > 0 &&
+      (options.dataset.people_source != PeopleSource::kSh3d || options.scene.extra_people_max > 0))
     people = People::Load(options.dataset.body_data_dir);
   const DatasetOptions& dataset = options.dataset;
   const bool filtered = dataset.visible_fraction_min > 0 || dataset.visible_fraction_max < 1 ||
@@ -595,7 +703,7 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
       "plan " + dataset.name + " (label difficulty)",
       (dataset.human_captures + fps - 1) / fps + (dataset.object_captures + fps - 1) / fps);
   const std::vector<SessionPlan> plans =
-      PlanSessions(options, assets->catalog(), run_seed, people.get(), [&](SessionPlan* plan) {
+      PlanSessions(options, *assets, run_seed, people.get(), [&](SessionPlan* plan) {
         MeasureSession(plan, options, *assets, people.get());
         const bool kept = !filtered || PassesDifficultyFilter(*plan, dataset);
         if (kept) progress.Tick();

@@ -14,6 +14,7 @@
 #include "core/run_options.h"
 #include "io/recording.h"
 #include "sim/kinect_renderer.h"
+#include "sim/people.h"
 #include "sim/platform.h"
 #include "sim/scene.h"
 
@@ -77,6 +78,15 @@ struct SimulateOptions {
 };
 SimulateOptions ParseSimulateOptions(const Config& config);
 
+/// \brief A further person of a human session ([scene] extra_people_*): a MakeHuman body standing
+/// still in one pose, labelled human like the subject.
+struct ExtraPerson {
+  body::Subject person;
+  body::PoseSpec pose;
+  Seat seat;  // seated: the furniture sat on (no mesh: a stool)
+  std::vector<Placement> frames;  // the same spot every frame; each frame measured on its own
+};
+
 /// \brief One session: one subject over several frames, clutter fixed.
 struct SessionPlan {
   std::string name;               // folder under sessions/
@@ -86,6 +96,8 @@ struct SessionPlan {
   bool makehuman = false;             // the subject is a MakeHuman person (body model) ...
   body::Subject person;               // ... this one
   std::vector<body::PoseSpec> poses;  // ... posed so in each frame
+  Seat seat;                          // ... seated on this ([scene] seat_ids; no mesh: a stool)
+  std::vector<ExtraPerson> extra_people;  // further people (human sessions of crowded scenes)
 };
 
 /// \brief Test people: per pose, the ceil(fraction · n) people with the smallest StableHash(id).
@@ -104,7 +116,7 @@ std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog,
 /// sessions need the body model (`people`; null: loaded from [dataset] body_data_dir). `accept`,
 /// when given, sees every planned session (and may fill in its labels): a session it refuses is
 /// planned again with new draws, up to [dataset] max_attempts times.
-std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetCatalog& catalog,
+std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetSource& assets,
                                       uint64_t run_seed, const People* people = nullptr,
                                       const std::function<bool(SessionPlan*)>& accept = nullptr);
 
@@ -117,7 +129,15 @@ void MeasureSession(SessionPlan* plan, const SimulateOptions& options, const Ass
 /// (objects always pass).
 bool PassesDifficultyFilter(const SessionPlan& plan, const DatasetOptions& options);
 
-/// \brief labels.csv rows of the plans: the subject of each frame, then each clutter object.
+/// \brief The scene of frame `frame` of `plan`: room, subject, clutter, the subject's props, then each
+/// further person and its props. `subject_props` gets the indices of the subject's props,
+/// `extra_first` the first mesh of each further person (its props follow it up to the next).
+Scene ComposeFrame(const SessionPlan& plan, size_t frame, const SimulateOptions& options,
+                   const AssetSource& assets, const People* people, const Mesh& room,
+                   std::vector<int>* subject_props = nullptr, std::vector<int>* extra_first = nullptr);
+
+/// \brief labels.csv rows of the plans: the subject of each frame, each further person, then each
+/// clutter object.
 std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const std::string& split);
 
 /// \brief Writes the recording into `out_dir`. Whole run: into a temporary folder renamed to

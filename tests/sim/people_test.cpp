@@ -90,7 +90,7 @@ SimulateOptions Tiny() {
 TEST(People, TinyDatasetHasMakeHumanPeopleInSeveralPoseFamilies) {
   const SimulateOptions options = Tiny();
   const auto assets = AssetSource::Generated();
-  const auto plans = PlanSessions(options, assets->catalog(), 1, &ThePeople());
+  const auto plans = PlanSessions(options, *assets, 1, &ThePeople());
   std::set<std::string> families;
   int makehuman = 0, sh3d = 0;
   for (const auto& plan : plans) {
@@ -131,11 +131,11 @@ TEST(People, SweetHome3dOnlyPlansAreUnchangedByTheBodyModel) {
   config.Set("dataset.people_source=sh3d");
   const SimulateOptions options = ParseSimulateOptions(config);
   const auto assets = AssetSource::Generated();
-  const auto plans = PlanSessions(options, assets->catalog(), 1);
+  const auto plans = PlanSessions(options, *assets, 1);
   for (const auto& plan : plans) EXPECT_FALSE(plan.makehuman);
   config.Set("dataset.people_source=both");
   config.Set("dataset.makehuman_share=0");
-  const auto same = PlanSessions(ParseSimulateOptions(config), assets->catalog(), 1, &ThePeople());
+  const auto same = PlanSessions(ParseSimulateOptions(config), *assets, 1, &ThePeople());
   ASSERT_EQ(plans.size(), same.size());
   for (size_t i = 0; i < plans.size(); ++i)
     for (size_t f = 0; f < plans[i].frames.size(); ++f) {
@@ -151,7 +151,7 @@ TEST(People, UnknownPoseFamilyIsRefusedNamingTheKey) {
   config.Set("dataset.makehuman_poses=walking, dancing");
   const SimulateOptions options = ParseSimulateOptions(config);
   try {
-    PlanSessions(options, AssetSource::Generated()->catalog(), 1, &ThePeople());
+    PlanSessions(options, *AssetSource::Generated(), 1, &ThePeople());
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("makehuman_poses"), std::string::npos) << e.what();
@@ -185,7 +185,7 @@ TEST(DifficultyFilter, AHardSetKeepsOnlyOccludedOrCrowdedFrames) {
   const auto assets = AssetSource::Generated();
   int attempts = 0;
   const auto plans =
-      PlanSessions(options, assets->catalog(), 5, &ThePeople(), [&](SessionPlan* plan) {
+      PlanSessions(options, *assets, 5, &ThePeople(), [&](SessionPlan* plan) {
         ++attempts;
         MeasureSession(plan, options, *assets, &ThePeople());
         return PassesDifficultyFilter(*plan, options.dataset);
@@ -201,7 +201,7 @@ TEST(DifficultyFilter, AHardSetKeepsOnlyOccludedOrCrowdedFrames) {
   EXPECT_GE(attempts, 4);
   // The same seed plans the same hard set.
   const auto again =
-      PlanSessions(options, assets->catalog(), 5, &ThePeople(), [&](SessionPlan* plan) {
+      PlanSessions(options, *assets, 5, &ThePeople(), [&](SessionPlan* plan) {
         MeasureSession(plan, options, *assets, &ThePeople());
         return PassesDifficultyFilter(*plan, options.dataset);
       });
@@ -219,7 +219,7 @@ TEST(DifficultyFilter, AnImpossibleFilterStopsNamingTheKeys) {
   const SimulateOptions options = ParseSimulateOptions(config);
   const auto assets = AssetSource::Generated();
   try {
-    PlanSessions(options, assets->catalog(), 1, &ThePeople(), [&](SessionPlan* plan) {
+    PlanSessions(options, *assets, 1, &ThePeople(), [&](SessionPlan* plan) {
       MeasureSession(plan, options, *assets, &ThePeople());
       return PassesDifficultyFilter(*plan, options.dataset);
     });

@@ -158,8 +158,8 @@ TEST(Dataset, PlansAreDeterministicAndClutterDoesNotOverlap) {
   SimulateOptions options = TinyOptions();
   options.scene.clutter_min = 3;
   options.scene.clutter_max = 6;
-  const auto plans = PlanSessions(options, assets->catalog(), 9);
-  const auto again = PlanSessions(options, assets->catalog(), 9);
+  const auto plans = PlanSessions(options, *assets, 9);
+  const auto again = PlanSessions(options, *assets, 9);
   ASSERT_EQ(plans.size(), again.size());
   const auto labels = LabelsOf(plans, "tiny");
   EXPECT_EQ(labels.size(), LabelsOf(again, "tiny").size());
@@ -221,7 +221,7 @@ TEST(Simulate, TinyRecordingRoundTripsAndIsReproducible) {
   // Our ONI holds the rendered depth: re-render frame 1 of the first session, Kinect 2.
   const auto assets = options.dataset.generated_assets ? AssetSource::Generated()
                                                        : AssetSource::FromCache(DefaultAssetCache());
-  const auto plans = PlanSessions(options, assets->catalog(), 4);
+  const auto plans = PlanSessions(options, *assets, 4);
   const auto kinects = PlatformKinects(options.platform);
   const Scene scene = ComposeScene(options.scene, *assets, plans[0].frames[1], plans[0].clutter);
   const KinectRenderer renderer(scene);
