@@ -72,7 +72,7 @@ for dataset in "${DATASETS[@]}"; do
     simulate_sharded "$dataset" "$recording"
   elif [[ ! -f $recording/recording.ini ]]; then
     log "simulate $dataset"
-    "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording"
+    "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording" --threads "$NPROC"
   fi
   # Calibration takes seconds and is deterministic: it reruns so a changed calibrate reaches the
   # results (the same bytes again => reconstruct below sees the same inputs and skips).

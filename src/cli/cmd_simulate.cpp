@@ -19,7 +19,8 @@ int RunSimulate(const CommandContext& context) {
   for (const std::string& file : context.config.files()) provenance += "; config " + file;
   spdlog::info("simulate {}: {} human + {} object captures -> {}", options.dataset.name,
                options.dataset.human_captures, options.dataset.object_captures, out);
-  Simulate(options, out, static_cast<uint64_t>(context.run.seed), context.shard, provenance);
+  Simulate(options, out, static_cast<uint64_t>(context.run.seed), context.shard, provenance,
+           context.run.threads);
   spdlog::info("simulate {}: wrote {}", options.dataset.name, out);
   return 0;
 }

@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/parallel.h"
 #include "core/rng.h"
 #include "core/termination.h"
 #include "io/calibration_file.h"
@@ -226,7 +227,8 @@ static std::string PoseLabel(const body::PoseSpec& pose) {
 
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetSource& assets,
                                       uint64_t run_seed, const People* people,
-                                      const std::function<bool(SessionPlan*)>& accept) {
+                                      const std::function<bool(SessionPlan*)>& accept,
+                                      int threads) {
   const AssetCatalog& catalog = assets.catalog();
   const DatasetOptions& dataset = options.dataset;
   const SceneOptions& scene = options.scene;
@@ -293,9 +295,13 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
   const auto add_sessions = [&](const std::string& label_class, int captures,
                                 const std::vector<const AssetEntry*>& pool) {
     const int sessions = (captures + fps - 1) / fps;
+    // Who each session shows is fixed in order first; then the sessions are planned (and measured
+    // by `accept`) in parallel, each from draws named by the session alone.
+    std::vector<SessionPlan> blanks(static_cast<size_t>(sessions));
+    std::vector<body::PoseFamily> session_family(blanks.size(), body::PoseFamily::kRest);
     for (int k = 0; k < sessions; ++k) {
-      SessionPlan plan;
-      plan.name = SessionName(plans.size());
+      SessionPlan& plan = blanks[static_cast<size_t>(k)];
+      plan.name = SessionName(plans.size() + static_cast<size_t>(k));
       plan.label_class = label_class;
       if (label_class == "human" && makehuman_people) {
         // MakeHuman sessions interleaved at exactly makehuman_share (no draw: the Sweet Home 3D
@@ -304,14 +310,20 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
         plan.makehuman =
             !sh3d_people || std::floor((k + 1) * share + 1e-9) > std::floor(k * share + 1e-9);
       }
-      const AssetEntry* entry = pool.empty() ? nullptr : pool[static_cast<size_t>(k) % pool.size()];
       // Every listed family in turn (from a seeded start), so a dataset covers them evenly.
-      const body::PoseFamily family =
-          plan.makehuman ? families[(family_start + makehuman_sessions++) % families.size()]
-                         : body::PoseFamily::kRest;
+      if (plan.makehuman)
+        session_family[static_cast<size_t>(k)] =
+            families[(family_start + makehuman_sessions++) % families.size()];
       if (plan.makehuman) plan.person = People::Subject(side, k);
+    }
+    std::vector<SessionPlan> planned(blanks.size());
+    ParallelFor(blanks.size(), threads, [&](size_t index) {
+      const int k = static_cast<int>(index);
+      const SessionPlan& blank = blanks[index];
+      const body::PoseFamily family = session_family[index];
+      const AssetEntry* entry = pool.empty() ? nullptr : pool[index % pool.size()];
+      SessionPlan plan;
       // A session the difficulty filter refuses is planned again (same subject, new draws).
-      const SessionPlan blank = plan;
       for (int attempt = 0;; ++attempt) {
         plan = blank;
         const std::string draws =
@@ -417,8 +429,9 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
                       std::to_string(dataset.max_attempts) + " attempts (max_attempts)");
         }
       }
-      plans.push_back(std::move(plan));
-    }
+      planned[index] = std::move(plan);
+    });
+    for (SessionPlan& plan : planned) plans.push_back(std::move(plan));
   };
   if (dataset.human_captures > 0) add_sessions("human", dataset.human_captures, humans);
   if (dataset.object_captures > 0) add_sessions("object", dataset.object_captures, object_order);
@@ -680,7 +693,7 @@ void WriteMetadata(const SimulateOptions& options, const std::string& recording,
 }  // namespace
 
 void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64_t run_seed,
-              const Shard& shard, const std::string& provenance) {
+              const Shard& shard, const std::string& provenance, int threads) {
   // Everything a user can get wrong is checked before any rendering.
   const std::shared_ptr<AssetSource> assets =
       options.dataset.generated_assets ? AssetSource::Generated()
@@ -702,13 +715,17 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
   Progress progress(
       "plan " + dataset.name + " (label difficulty)",
       (dataset.human_captures + fps - 1) / fps + (dataset.object_captures + fps - 1) / fps);
-  const std::vector<SessionPlan> plans =
-      PlanSessions(options, *assets, run_seed, people.get(), [&](SessionPlan* plan) {
+  std::mutex progress_mutex;
+  const std::vector<SessionPlan> plans = PlanSessions(
+      options, *assets, run_seed, people.get(),
+      [&](SessionPlan* plan) {
         MeasureSession(plan, options, *assets, people.get());
         const bool kept = !filtered || PassesDifficultyFilter(*plan, dataset);
+        std::lock_guard<std::mutex> lock(progress_mutex);
         if (kept) progress.Tick();
         return kept;
-      });
+      },
+      threads);
   progress.Finish();
   const std::vector<KinectPose> kinects = PlatformKinects(options.platform);
   if (options.calibration_target.enabled) {
@@ -738,7 +755,8 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
         owned.push_back(i);
     }
     Progress progress("simulate " + options.dataset.name, static_cast<int64_t>(owned.size()));
-    for (size_t i : owned) {
+    ParallelFor(owned.size(), threads, [&](size_t n) {
+      const size_t i = owned[n];
       const std::string folder = plans[i].name + ".tmp." + pid;
       fs::remove_all(recording + "/sessions/" + folder);
       fs::create_directories(recording + "/sessions/" + folder);
@@ -751,8 +769,9 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
       fs::rename(recording + "/sessions/" + folder, recording + "/sessions/" + plans[i].name);
       NoteFinished(recording + "/sessions/" +
                    plans[i].name);  // said on SIGTERM (core/termination.h)
+      std::lock_guard<std::mutex> lock(progress_mutex);
       progress.Tick();
-    }
+    });
     progress.Finish();
     if (whole) fs::rename(recording, out_dir);
   } catch (...) {

@@ -115,10 +115,12 @@ std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog,
 /// \brief Every session of the dataset (pure function of options, catalogue and seed). MakeHuman
 /// sessions need the body model (`people`; null: loaded from [dataset] body_data_dir). `accept`,
 /// when given, sees every planned session (and may fill in its labels): a session it refuses is
-/// planned again with new draws, up to [dataset] max_attempts times.
+/// planned again with new draws, up to [dataset] max_attempts times. Sessions are planned on
+/// `threads` threads (then `accept` must be thread-safe); the plans do not depend on it.
 std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const AssetSource& assets,
                                       uint64_t run_seed, const People* people = nullptr,
-                                      const std::function<bool(SessionPlan*)>& accept = nullptr);
+                                      const std::function<bool(SessionPlan*)>& accept = nullptr,
+                                      int threads = 1);
 
 /// \brief Fills each subject placement's visible_fraction and nearest_object_m (sim/difficulty.h):
 /// the planned scene ray-cast at 1/stride resolution.
@@ -143,8 +145,9 @@ std::vector<FrameLabel> LabelsOf(const std::vector<SessionPlan>& plans, const st
 /// \brief Writes the recording into `out_dir`. Whole run: into a temporary folder renamed to
 /// out_dir at the end (out_dir must not exist). Shard K/N: the sessions it owns (each renamed into
 /// place when complete) and, for shard 1, the calibration target; every shard writes the
-/// (identical) metadata.
+/// (identical) metadata. Sessions are planned and rendered on `threads` threads: the same bytes for
+/// any count.
 void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64_t run_seed,
-              const Shard& shard, const std::string& provenance);
+              const Shard& shard, const std::string& provenance, int threads = 1);
 
 }  // namespace cylhon
