@@ -42,6 +42,12 @@ const OptionsBinding<SceneOptions>& SceneOptionsBinding() {
               "adjacent clutter: smallest gap between its footprint and the subject's area (m)")
         .Real("adjacent_gap_max_m", &SceneOptions::adjacent_gap_max_m, 0.0, 5.0,
               "adjacent clutter: largest gap (m)")
+        .Real("adjacent_in_view_share", &SceneOptions::adjacent_in_view_share, 0.0, 1.0,
+              "of the adjacent pieces, this share stands between the subject and a Kinect (toward "
+              "its azimuth, within 15 deg): furniture hiding part of the person from one Kinect")
+        .Real("adjacent_min_height_m", &SceneOptions::adjacent_min_height_m, 0.0, 5.0,
+              "adjacent pieces are drawn among the clutter assets at least this tall (m; 0: any), "
+              "e.g. wardrobes and shelves that hide part of a person")
         .Int("extra_people_min", &SceneOptions::extra_people_min, 0, 8,
              "human sessions: fewest further MakeHuman people in the room (placed like clutter; "
              "labelled human)")
@@ -180,7 +186,8 @@ Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const
 std::vector<Placement> PlaceClutter(const SceneOptions& options,
                                     const std::vector<const AssetEntry*>& pool, int count,
                                     double keep_out_radius_m, uint64_t seed,
-                                    const std::vector<Placement>& occupied) {
+                                    const std::vector<Placement>& occupied,
+                                    const std::vector<double>& kinect_azimuths_deg) {
   std::vector<const AssetEntry*> small;
   for (const AssetEntry* entry : pool) {
     if (0.5 * std::max(entry->width_m, entry->depth_m) <= options.clutter_max_radius_m) {
@@ -191,14 +198,27 @@ std::vector<Placement> PlaceClutter(const SceneOptions& options,
   if (small.empty() || count <= 0) return placed;
   Rng rng(seed);
   std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<const AssetEntry*> tall;
+  for (const AssetEntry* entry : small)
+    if (entry->height_m >= options.adjacent_min_height_m) tall.push_back(entry);
   for (int k = 0; k < count; ++k) {
-    const AssetEntry& entry = *small[static_cast<size_t>(unit(rng) * small.size()) % small.size()];
     // The first adjacent_clutter pieces stand just outside the subject's area (furniture beside a
     // person, or between the person and a Kinect); the rest anywhere in the clutter area.
     const bool adjacent = k < options.adjacent_clutter;
+    const std::vector<const AssetEntry*>& from =
+        adjacent && options.adjacent_min_height_m > 0 && !tall.empty() ? tall : small;
+    const AssetEntry& entry = *from[static_cast<size_t>(unit(rng) * from.size()) % from.size()];
     for (int attempt = 0; attempt < 200; ++attempt) {
       double r = options.clutter_area_radius_m * std::sqrt(unit(rng));
-      const double a = 2 * M_PI * unit(rng);
+      double a = 2 * M_PI * unit(rng);
+      // Drawn only when asked for, so configs without it keep their draws.
+      if (adjacent && options.adjacent_in_view_share > 0 && !kinect_azimuths_deg.empty() &&
+          unit(rng) < options.adjacent_in_view_share) {
+        const double toward =
+            kinect_azimuths_deg[static_cast<size_t>(unit(rng) * kinect_azimuths_deg.size()) %
+                                kinect_azimuths_deg.size()];
+        a = (toward + 15.0 * (2 * unit(rng) - 1)) * M_PI / 180.0;
+      }
       if (adjacent) {
         const double gap = options.adjacent_gap_min_m +
                            unit(rng) * (options.adjacent_gap_max_m - options.adjacent_gap_min_m);

@@ -38,6 +38,9 @@ struct SceneOptions {
   int adjacent_clutter = 0;  // of the clutter, this many stand right beside the subject's area
   double adjacent_gap_min_m = 0.02;  // gap between their footprint and the subject's area (m) ...
   double adjacent_gap_max_m = 0.35;  // ... drawn in [min, max]
+  double adjacent_in_view_share = 0;  // of the adjacent pieces, this share stands between the
+                                      // subject and a Kinect (its azimuth ± 15°): occlusion
+  double adjacent_min_height_m = 0;  // adjacent pieces are drawn among the assets this tall
   int extra_people_min = 0;  // further MakeHuman people standing about in a human session ...
   int extra_people_max = 0;  // ... drawn in [min, max] (several people in a room)
   bool clutter_in_object_sessions = true;  // false: clutter only around people
@@ -93,11 +96,13 @@ Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const
 
 /// \brief Clutter placements from `pool` (entries with a footprint up to clutter_max_radius_m), not
 /// overlapping the disk keep_out_radius_m around the centre, each other nor `occupied` (clearance
-/// apart). May return fewer than asked when the area is full.
+/// apart). May return fewer than asked when the area is full. `kinect_azimuths_deg` (seen from the
+/// centre) are where adjacent_in_view_share of the adjacent pieces go.
 std::vector<Placement> PlaceClutter(const SceneOptions& options,
                                     const std::vector<const AssetEntry*>& pool, int count,
                                     double keep_out_radius_m, uint64_t seed,
-                                    const std::vector<Placement>& occupied = {});
+                                    const std::vector<Placement>& occupied = {},
+                                    const std::vector<double>& kinect_azimuths_deg = {});
 
 /// \brief A free spot for a footprint of `radius_m` in the clutter area (the same rules as
 /// PlaceClutter's non-adjacent pieces), or false after 200 tries; `rng_seed` names the draws.

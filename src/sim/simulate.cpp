@@ -269,6 +269,11 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
     for (body::PoseSpec& pose : *poses) pose.seat_height_m = seat.height_m;
     return seat;
   };
+  std::vector<double> kinect_azimuths_deg;  // the Kinects seen from the centre
+  for (const KinectPose& kinect : PlatformKinects(options.platform)) {
+    const Eigen::Vector3d at = kinect.world_from_kinect.translation;
+    kinect_azimuths_deg.push_back(std::atan2(at.y(), at.x()) * 180.0 / M_PI);
+  }
   size_t makehuman_sessions = 0;
   const size_t family_start =
       families.empty()
@@ -420,7 +425,8 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
           }
           plan.clutter =
               PlaceClutter(scene, clutter_pool, count, scene.subject_area_radius_m + subject_radius,
-                           SeedFor(run_seed, dataset.split + "/clutter/" + draws), occupied);
+                           SeedFor(run_seed, dataset.split + "/clutter/" + draws), occupied,
+                           kinect_azimuths_deg);
         }
         if (!accept || accept(&plan)) break;
         if (attempt + 1 >= dataset.max_attempts) {
