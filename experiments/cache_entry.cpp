@@ -12,6 +12,7 @@
 #include "core/integrity.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/termination.h"
 #include "core/version.h"
 #include "io/stores.h"
 
@@ -83,6 +84,31 @@ void CommitCachedFile(const std::string& temp_path, const std::string& path,
   std::filesystem::rename(temp_path, path, error);
   if (error)
     throw Error(path + ": cannot move the finished cache entry into place: " + error.message());
+}
+
+CachedFileOutput::CachedFileOutput(std::string path, std::string key)
+    : path_(std::move(path)), key_(std::move(key)), temp_path_(CachedFileTempPath(path_)) {
+  slot_ = TrackTemporary(temp_path_);
+}
+
+CachedFileOutput::~CachedFileOutput() {
+  if (!committed_) std::remove(temp_path_.c_str());
+  UntrackTemporary(slot_);
+}
+
+void CachedFileOutput::Write(const std::function<void(const std::string& temp_path)>& write) {
+  try {
+    write(temp_path_);
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    if (message.rfind(temp_path_, 0) != 0) throw;
+    throw Error(path_ + message.substr(temp_path_.size()));
+  }
+}
+
+void CachedFileOutput::Commit() {
+  CommitCachedFile(temp_path_, path_, key_);
+  committed_ = true;
 }
 
 }  // namespace cylhon

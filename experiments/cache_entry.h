@@ -6,6 +6,7 @@
 // write the same bytes and no reader sees a half-written file.
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace cylhon {
@@ -28,5 +29,26 @@ std::string CachedFileTempPath(const std::string& path);
 /// both.
 void CommitCachedFile(const std::string& temp_path, const std::string& path,
                       const std::string& key);
+
+/// \brief A plain entry being written at CachedFileTempPath(path): Write() fills it, Commit() is
+/// CommitCachedFile. The destructor removes the temporary file when Commit() was not reached (the
+/// record could not be written on a full disk, ...), and while it lives the SIGTERM handler does.
+class CachedFileOutput {
+ public:
+  CachedFileOutput(std::string path, std::string key);
+  ~CachedFileOutput();
+  CachedFileOutput(const CachedFileOutput&) = delete;
+  CachedFileOutput& operator=(const CachedFileOutput&) = delete;
+
+  /// \brief Runs `write(temp_path)`; a cylhon::Error it throws naming the temporary file is
+  /// rethrown naming the entry's path, the name a user knows it by.
+  void Write(const std::function<void(const std::string& temp_path)>& write);
+  void Commit();
+
+ private:
+  std::string path_, key_, temp_path_;
+  int slot_ = -1;  // the termination handler's record of temp_path_
+  bool committed_ = false;
+};
 
 }  // namespace cylhon

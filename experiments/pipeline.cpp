@@ -153,9 +153,9 @@ SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorS
   std::ostringstream text;
   text.precision(17);
   text << result.c << " " << result.gamma << " " << result.criterion << "\n";
-  const std::string temp_path = CachedFileTempPath(path);
-  WriteTextFileAtomically(temp_path, text.str());
-  CommitCachedFile(temp_path, path, key);
+  CachedFileOutput entry(path, key);
+  entry.Write([&](const std::string& temp_path) { WriteTextFileAtomically(temp_path, text.str()); });
+  entry.Commit();
   svm.c = result.c;
   svm.gamma = result.gamma;
   svm.grid_search = false;
@@ -182,9 +182,9 @@ std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const De
     model = SvmModel::Load(path);
   } else {
     model = SvmModel::Train(train, TrainingRows(train), SvmTrainParams::From(svm), setup.seed);
-    const std::string temp_path = CachedFileTempPath(path);
-    model.Save(temp_path);
-    CommitCachedFile(temp_path, path, key);
+    CachedFileOutput entry(path, key);
+    entry.Write([&](const std::string& temp_path) { model.Save(temp_path); });
+    entry.Commit();
   }
   return ScoreCandidates(test, ScoreRows(model, test, setup.threads));
 }

@@ -1,8 +1,9 @@
 // Batch runs of `cylhon describe` on a generated candidates store:
 //  - Slurm: tests/integration/slurm_test.sh starts munged + slurmctld + slurmd on localhost, runs
 //    scripts/slurm/describe.sbatch as a 2-task array and merge.sbatch chained with afterok, and compares
-//    the merged store with a single run byte for byte. Skipped (with the script's reason) when the
-//    daemons cannot start here (Slurm not installed, not root, ...).
+//    the merged store with a single run byte for byte; then, on a larger store, scancels one array
+//    task mid-run, resubmits it, and compares the merge with a single run again. Skipped (with the
+//    script's reason) when the daemons cannot start here (Slurm not installed, not root, ...).
 //  - Resumability: `describe` killed with SIGKILL while it writes leaves no file under the final name;
 //    rerunning completes it, equal to an uninterrupted run.
 #include <gtest/gtest.h>
@@ -69,9 +70,13 @@ TEST(Slurm, DescribeArrayAndMergeEqualASingleRun) {
   testing::TempDir dir("slurm");
   const std::string candidates = dir.File("candidates.h5");
   WriteTinyCandidates(candidates, 9, 400, 11);
+  // A task of its 2-task array runs for a second or more: long enough to be cancelled mid-run.
+  const std::string cancel_candidates = dir.File("cancel_candidates.h5");
+  WriteTinyCandidates(cancel_candidates, 400, 1500, 13);
   std::string output;
   const std::string command = std::string("bash ") + CYLHON_SOURCE_DIR + "/tests/integration/slurm_test.sh " +
-                              CYLHON_BINARY + " " + candidates + " " + dir.File("work");
+                              CYLHON_BINARY + " " + candidates + " " + dir.File("work") + " " +
+                              cancel_candidates;
   const int status = cylhon::testing::RunCommand(command, &output);
   if (status == 77) GTEST_SKIP() << output;
   EXPECT_EQ(status, 0) << output;
