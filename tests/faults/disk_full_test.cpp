@@ -42,7 +42,9 @@ std::string ExpectOneLineStop(const RunResult& full, const std::string& clean_er
   const std::string line = lines.empty() ? "" : lines.front();
   EXPECT_NE(line.find("no space left on device"), std::string::npos) << line;
   EXPECT_NE(line.find(disk + "/"), std::string::npos) << "names the file: " << line;
-  if (!temporary_name_ok) EXPECT_EQ(line.find(".tmp."), std::string::npos) << line;
+  if (!temporary_name_ok) {
+    EXPECT_EQ(line.find(".tmp."), std::string::npos) << line;
+  }
   return line;
 }
 
@@ -106,6 +108,8 @@ struct ExperimentCut {
   std::string name;
   std::string named_folder;  // the folder of the file the error names
 };
+
+void PrintTo(const ExperimentCut& cut, std::ostream* out) { *out << cut.name; }
 
 class DiskFullExperiment : public ::testing::TestWithParam<ExperimentCut> {};
 

@@ -172,15 +172,28 @@ single_ms=$((($(date +%s%N) - started) / 1000000))
 array=$(sbatch --parsable --array=0-1%2 --chdir="$WORK" --output="$T/logs/cancel-%A_%a.out" \
   "$SOURCE/scripts/slurm/describe.sbatch" "$CANCEL_CANDIDATES" "$OUT") || { logs; fail "sbatch of the second describe array failed"; }
 JOBS+=("$array")
-# Task 1 is cancelled once cylhon has logged its start (it runs, not the batch shell), a quarter of
-# a shard's time later: well inside its run (a shard is half the single run's work).
+# Task 1 is cancelled once its cylhon process runs with its SIGTERM handler installed (not the
+# batch shell before the exec, not cylhon before main), a tenth of the single run's time later: in
+# its reading or describing (a shard is half the single run's work, and the start-up is over).
 task_log=$T/logs/cancel-${array}_1.out
+task_out=${OUT%.h5}.shard2of2.h5
+catching_pid() {  # the pid of the task's cylhon once it catches SIGTERM (SigCgt bit 15), else ""
+  local cmdline pid sigcgt
+  for cmdline in $(grep -lzxF -- "$task_out" /proc/[0-9]*/cmdline 2>/dev/null); do
+    pid=${cmdline#/proc/}
+    pid=${pid%/cmdline}
+    [[ $(tr '\0' '\n' <"$cmdline" 2>/dev/null | head -n 2) == "$CYLHON"$'\n'describe ]] || continue
+    sigcgt=$(sed -n 's/^SigCgt:\s*//p' "/proc/$pid/status" 2>/dev/null)
+    [[ -n $sigcgt ]] && (((0x$sigcgt >> 14) & 1)) && { echo "$pid"; return; }
+  done
+}
 deadline=$((SECONDS + TIMEOUT_S))
-until [[ -s $task_log ]]; do
-  ((SECONDS < deadline)) || { squeue; logs; fail "task ${array}_1 did not start in $TIMEOUT_S s"; }
-  sleep 0.05
+until [[ -n $(catching_pid) ]]; do
+  ((SECONDS < deadline)) || { squeue; logs; fail "task ${array}_1 did not start cylhon in $TIMEOUT_S s"; }
+  [[ -z $(squeue -h -j "${array}_1" -o %i 2>/dev/null) ]] && { cat "$task_log"; fail "task ${array}_1 ended before it could be cancelled"; }
+  sleep 0.02
 done
-sleep "$(awk -v ms="$single_ms" 'BEGIN { printf "%.2f", ms / 8000 }')"
+sleep "$(awk -v ms="$single_ms" 'BEGIN { printf "%.2f", ms / 10000 }')"
 scancel "${array}_1" || fail "scancel ${array}_1 failed"
 wait_jobs "$array"
 [[ $(job_state "${array}_0") == "COMPLETED " ]] || { logs; fail "task ${array}_0 did not complete"; }
