@@ -154,7 +154,8 @@ SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorS
   text.precision(17);
   text << result.c << " " << result.gamma << " " << result.criterion << "\n";
   CachedFileOutput entry(path, key);
-  entry.Write([&](const std::string& temp_path) { WriteTextFileAtomically(temp_path, text.str()); });
+  entry.Write(
+      [&](const std::string& temp_path) { WriteTextFileAtomically(temp_path, text.str()); });
   entry.Commit();
   svm.c = result.c;
   svm.gamma = result.gamma;

@@ -4,9 +4,8 @@
 // device", exit 1, leave nothing under a final name that is not the clean run's bytes and no
 // temporary file; after the file system grows, the same command completes with the clean run's
 // bytes.
-#include <sys/statvfs.h>
-
 #include <gtest/gtest.h>
+#include <sys/statvfs.h>
 
 #include "faults/experiment_caches.h"
 #include "faults/fault_support.h"
@@ -55,9 +54,8 @@ void ExpectOnlyWholeFiles(const std::map<std::string, std::string>& left,
     const auto clean_file = expected.find(name);
     EXPECT_NE(clean_file, expected.end()) << name << " is not an output";
     if (clean_file == expected.end()) continue;
-    EXPECT_TRUE(clean_file->second == bytes)
-        << name << " is partial (" << bytes.size() << " of " << clean_file->second.size()
-        << " bytes)";
+    EXPECT_TRUE(clean_file->second == bytes) << name << " is partial (" << bytes.size() << " of "
+                                             << clean_file->second.size() << " bytes)";
   }
 }
 
@@ -147,9 +145,9 @@ TEST_P(DiskFullExperiment, StopsWithOneLineLeavesNoPartialFileAndARerunWithSpace
   }
   ASSERT_GT(train_store * model, 0u) << "the clean run wrote no descriptor store or no model";
   const std::map<std::string, size_t> free_bytes = {{"descriptor_store", train_store / 2},
-                                                     {"model", stores + model / 2},
-                                                     {"model_record", stores + model},
-                                                     {"results", caches + 4096}};
+                                                    {"model", stores + model / 2},
+                                                    {"model_record", stores + model},
+                                                    {"results", caches + 4096}};
   ASSERT_TRUE(disk.Resize(UsedBytes(disk.path()) + free_bytes.at(cut.name)));
   const RunResult full = RunCylhon(run.Command(), disk.path() + "/../" + cut.name + "_full");
   const std::string line = ExpectOneLineStop(full, clean.err, disk.path(), false);

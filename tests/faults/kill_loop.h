@@ -20,7 +20,8 @@ struct KillableJob {
   std::string command;  // the arguments of cylhon; it writes under `dir`
   std::string dir;      // its outputs; the kills' logs go here too (log*)
   std::map<std::string, std::string> expected;  // outputs relative to `dir` -> the clean bytes
-  std::string input_prefix;  // names under `dir` starting with it are inputs, not outputs ("": none)
+  std::string
+      input_prefix;  // names under `dir` starting with it are inputs, not outputs ("": none)
   // A temporary folder SIGTERM may leave: "<dir>/<name>.tmp.<pid>/" (simulate's whole-run folder;
   // a handler cannot remove a tree safely, and the rerun never reads it). "": none.
   std::string whole_run_folder;
@@ -32,6 +33,7 @@ struct KillableJob {
 struct KillCounts {
   int sigkill = 0, sigterm = 0;  // runs that died of the signal
   int finished_first = 0;        // runs that completed before their kill
+  std::string sigterm_line;      // what the last terminated run said
 };
 
 /// \brief Files under final names: not temporary, not inside a temporary folder, not logs, not
@@ -69,7 +71,8 @@ inline KillCounts KillAndRerun(const KillableJob& job, int kills) {
   for (int i = 0; i < kills; ++i) {
     const int signal = i % 2 == 0 ? SIGKILL : SIGTERM;
     const Started started = Start(job.command, job.dir + "/log" + std::to_string(i));
-    if (signal == SIGTERM) {  // once its handler is installed: a kill before main() is not the point
+    if (signal ==
+        SIGTERM) {  // once its handler is installed: a kill before main() is not the point
       while (!CatchesSigterm(started.pid) && !Exited(started.pid)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
@@ -86,9 +89,11 @@ inline KillCounts KillAndRerun(const KillableJob& job, int kills) {
     if (result.signal == signal) {
       ++(signal == SIGKILL ? counts.sigkill : counts.sigterm);
       if (signal == SIGTERM) {
-        EXPECT_NE(result.err.find("cylhon " + job.stage + ": terminated by SIGTERM; finished: "),
-                  std::string::npos)
-            << what << ": " << result.err;
+        const size_t line =
+            result.err.find("cylhon " + job.stage + ": terminated by SIGTERM; finished: ");
+        EXPECT_NE(line, std::string::npos) << what << ": " << result.err;
+        if (line != std::string::npos)
+          counts.sigterm_line = result.err.substr(line, result.err.find('\n', line) - line);
         for (const std::string& name : TemporaryNames(job.dir)) {
           if (name.find(".tmp." + std::to_string(started.pid)) == std::string::npos) continue;
           const std::string whole_run_folder =

@@ -27,8 +27,9 @@ int KillsFor(double clean_seconds, double budget_seconds, int most) {
 void Report(const std::string& stage, double clean_seconds, const KillCounts& counts) {
   std::printf(
       "killed jobs: %s (clean run %.2f s): %d SIGKILL + %d SIGTERM survived, %d runs finished "
-      "before their kill, rerun equals the clean run\n",
-      stage.c_str(), clean_seconds, counts.sigkill, counts.sigterm, counts.finished_first);
+      "before their kill, rerun equals the clean run; last SIGTERM said: %s\n",
+      stage.c_str(), clean_seconds, counts.sigkill, counts.sigterm, counts.finished_first,
+      counts.sigterm_line.c_str());
 }
 
 class KilledJobs : public ::testing::TestWithParam<std::string> {};
