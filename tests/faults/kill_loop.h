@@ -27,6 +27,10 @@ struct KillableJob {
   std::string whole_run_folder;
   std::function<void()> remove_outputs;  // for a fresh run once one has completed
   double clean_seconds = 0;              // the clean run's time
+  // Kill i at a random time of the run (false), or once the run has put k more outputs under
+  // final names, k = i mod (outputs still missing), then 0-10 ms later (k = 0: a random time).
+  // For a job whose writes are a short part of its run, so that kills land between them.
+  bool kill_between_outputs = false;
 };
 
 /// \brief How the kills of a KillAndRerun went.
@@ -47,6 +51,21 @@ inline std::map<std::string, std::string> FinalFiles(const std::string& dir,
     files[name] = bytes;
   }
   return files;
+}
+
+/// \brief How many outputs are under final names in `dir` (FinalFiles' names, without reading).
+inline size_t CountFinalFiles(const std::string& dir, const std::string& input_prefix) {
+  size_t count = 0;
+  std::error_code error;  // a folder may be renamed or removed while it is listed
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, error);
+       !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+    const std::string name = std::filesystem::relative(it->path(), dir).string();
+    if (!it->is_regular_file() || name.find(".tmp.") != std::string::npos ||
+        name.rfind("log", 0) == 0 || (!input_prefix.empty() && name.rfind(input_prefix, 0) == 0))
+      continue;
+    ++count;
+  }
+  return count;
 }
 
 /// \brief Kills `job` `kills` times (SIGKILL, SIGTERM, SIGKILL, ...), checking each kill as the
@@ -70,6 +89,10 @@ inline KillCounts KillAndRerun(const KillableJob& job, int kills) {
 
   for (int i = 0; i < kills; ++i) {
     const int signal = i % 2 == 0 ? SIGKILL : SIGTERM;
+    const size_t present = CountFinalFiles(job.dir, job.input_prefix);
+    const size_t more_outputs = job.kill_between_outputs && present < job.expected.size()
+                                    ? static_cast<size_t>(i) % (job.expected.size() - present)
+                                    : 0;
     const Started started = Start(job.command, job.dir + "/log" + std::to_string(i));
     if (signal ==
         SIGTERM) {  // once its handler is installed: a kill before main() is not the point
@@ -77,11 +100,20 @@ inline KillCounts KillAndRerun(const KillableJob& job, int kills) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     }
-    // Within what is left of a run's time (a SIGTERM waits for the handler: start-up is over).
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started.start).count();
-    std::uniform_real_distribution<double> when(0.0, std::max(0.02, run_seconds - elapsed));
-    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    if (more_outputs > 0) {
+      while (CountFinalFiles(job.dir, job.input_prefix) < present + more_outputs &&
+             !Exited(started.pid)) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      std::uniform_real_distribution<double> when(0.0, 0.01);
+      std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    } else {
+      // Within what is left of a run's time (a SIGTERM waits for the handler: start-up is over).
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started.start).count();
+      std::uniform_real_distribution<double> when(0.0, std::max(0.02, run_seconds - elapsed));
+      std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    }
     kill(started.pid, signal);
     const RunResult result = Wait(started);
     const std::string what = job.stage + " kill " + std::to_string(i) +

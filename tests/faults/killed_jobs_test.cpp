@@ -1,9 +1,10 @@
 // A job killed by the scheduler and rerun: each batch stage, and `cylhon experiment`, is killed
-// with SIGKILL and SIGTERM in turn at random times of its run (faults/kill_loop.h). Up to 20 kills
-// per stage, fewer for the slow stages to keep the faults label within minutes: each kill costs
-// half a clean run on average. After every kill, each file under a final name is the clean run's
-// bytes; after SIGTERM the job has said what was finished and left no temporary file. Then the
-// same command completes and its outputs equal the clean run's bytes.
+// with SIGKILL and SIGTERM in turn (faults/kill_loop.h): a stage at random times of its run, the
+// experiment between its outputs (its writes are a short end of its run). Up to 20 kills per
+// stage, fewer for the slow stages to keep the faults label within minutes: each kill costs half a
+// clean run on average; up to 10 for the experiment. After every kill, each file under a final name
+// is the clean run's bytes; after SIGTERM the job has said what was finished and left no temporary
+// file. Then the same command completes and its outputs equal the clean run's bytes.
 #include <gtest/gtest.h>
 
 #include "faults/experiment_caches.h"
@@ -15,9 +16,9 @@ namespace {
 constexpr int kMaxKills = 20;
 constexpr int kMinKills = 6;
 constexpr double kSecondsPerStage = 25.0;  // kill budget per batch stage
-// The experiment (a clean run of ~2 s here): at most 12 kills, about 15 s, to keep the label short.
-constexpr int kMaxExperimentKills = 12;
-constexpr double kExperimentSeconds = 15.0;
+// The experiment (a clean run of 1-2 s here, killed late in it): at most 10 kills, 10-20 s.
+constexpr int kMaxExperimentKills = 10;
+constexpr double kExperimentSeconds = 10.0;
 
 int KillsFor(double clean_seconds, double budget_seconds, int most) {
   return std::clamp(static_cast<int>(budget_seconds / (0.5 * clean_seconds + 0.05)), kMinKills,
@@ -57,8 +58,9 @@ TEST_P(KilledJobs, EveryRerunCompletesWithTheCleanBytesAndSigtermSaysWhatWasFini
 INSTANTIATE_TEST_SUITE_P(BatchStages, KilledJobs, ::testing::ValuesIn(BatchStages()),
                          [](const auto& info) { return info.param; });
 
-// The experiment fills its descriptor and model caches, then writes its results: kills land in
-// either. Its clean run is made here, in the same folder (the cache names follow the inputs' path).
+// The experiment fills its descriptor and model caches, then writes its results: kill i lands
+// after its (i mod missing)-th new output. Its clean run is made here, in the same folder (the
+// cache names follow the inputs' path).
 TEST(KilledJobs, ExperimentEveryRerunCompletesWithTheCleanBytesAndSigtermSaysWhatWasFinished) {
   const ExperimentRun run{testing::ProgramTempDir("killed_experiment") + "/experiment"};
   run.PrepareInputs();
@@ -74,6 +76,7 @@ TEST(KilledJobs, ExperimentEveryRerunCompletesWithTheCleanBytesAndSigtermSaysWha
   job.remove_outputs = [&] { run.RemoveOutputs(); };
   job.remove_outputs();
   job.clean_seconds = clean.seconds;
+  job.kill_between_outputs = true;  // its writes are the last 0.2-0.4 s of a 1-2 s run
   const KillCounts counts =
       KillAndRerun(job, KillsFor(job.clean_seconds, kExperimentSeconds, kMaxExperimentKills));
   Report("experiment", job.clean_seconds, counts);
