@@ -42,6 +42,8 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree features filte
              segmentation people)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
+# The shipped detectors (models/*.svm.xz) are read with liblzma (io/xz_file.h).
+pkg_check_modules(LZMA REQUIRED IMPORTED_TARGET liblzma)
 find_path(LIBSVM_INCLUDE_DIR svm.h PATH_SUFFIXES libsvm REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 find_path(TINYOBJLOADER_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
@@ -118,7 +120,7 @@ target_link_libraries(cylhon_core PUBLIC Eigen3::Eigen spdlog::spdlog Threads::T
 
 cylhon_stage(io)
 target_link_libraries(cylhon_io PUBLIC cylhon_core PRIVATE cylhon_deps_hdf5 cylhon_deps_pcl
-                      PkgConfig::OPENNI2 ${OpenCV_LIBS})
+                      PkgConfig::OPENNI2 PkgConfig::LZMA ${OpenCV_LIBS})
 target_include_directories(cylhon_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The body model needs only core (and JSON + PNG readers for the MakeHuman files).

@@ -10,10 +10,10 @@ PACKAGES=(
   # libraries (DESIGN §3)
   libpcl-dev libeigen3-dev libopencv-dev libsvm-dev libceres-dev libhdf5-dev
   libboost-program-options-dev libgtest-dev libgmock-dev libbenchmark-dev libopenni2-dev
-  libembree-dev libtinyobjloader-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libembree-dev libtinyobjloader-dev libspdlog-dev libfmt-dev nlohmann-json3-dev liblzma-dev
   # tools used by tests and scripts: svm-predict (model check), h5py (a real HDF5 client),
-  # matplotlib (ROC plots), unzip + dpkg (asset fetching), gzip
-  libsvm-tools python3 python3-h5py python3-matplotlib python3-numpy unzip gzip
+  # matplotlib (ROC plots), unzip + dpkg (asset fetching), gzip, xz (the shipped models)
+  libsvm-tools python3 python3-h5py python3-matplotlib python3-numpy unzip gzip xz-utils
   # the cluster test (a one-node Slurm on localhost, issue 8)
   slurm-wlm munge
   # libFuzzer targets (scripts/fuzz.sh, issue 9)

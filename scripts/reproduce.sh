@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job (`make reproduce`): from nothing to results/. Each stage is skipped when its output is
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
-#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR]
+#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR]
 # JOBS > 1 runs the shards of each batch stage in parallel on this machine (simulate into one folder;
 # reconstruct into candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`), waiting for every shard
 # and stopping when one failed.
@@ -10,11 +10,13 @@ cd "$(dirname "$0")/.."
 BUILD=build
 JOBS=1
 WORK=${CYLHON_WORK:-cache/work}
+MODELS=models
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) BUILD=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
     --work) WORK=$2; shift 2 ;;
+    --models) MODELS=$2; shift 2 ;;
     *) echo "reproduce.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -103,6 +105,66 @@ for dataset in "${DATASETS[@]}"; do
     fi
   fi
 done
+
+# ---- the shipped detectors (issue 17): models/{cpc,spc}.svm.xz + .descriptors + PROVENANCE ----
+# Trained on train's candidates right here, before the experiments: they need nothing the
+# experiments make (C and gamma are fixed in configs/models.ini), and a failed or interrupted
+# experiment run then still leaves them. cpc: the complete point clouds (for recordings of several
+# Kinects); spc: the single Kinect views, the Kinects pooled (for one Kinect). Skipped when
+# MODELS/PROVENANCE records the same inputs (the train candidates' bytes, configs/models.ini, this
+# cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/models and moved into
+# MODELS with PROVENANCE last, so a present PROVENANCE means a complete set.
+ship_models() {
+  local candidates=$WORK/candidates/train.h5 staging=$WORK/models kind views key size
+  local files=(cpc.svm.xz cpc.svm.descriptors spc.svm.xz spc.svm.descriptors)
+  key=$({ sha256sum "$candidates" configs/models.ini | cut -d' ' -f1; "$CYLHON" --version; } |
+    sha256sum | cut -d' ' -f1)
+  local complete=1
+  for file in "${files[@]}" PROVENANCE; do [[ -f $MODELS/$file ]] || complete=0; done
+  if [[ $complete -eq 1 ]] && grep -qx "inputs = $key" "$MODELS/PROVENANCE"; then
+    log "models: $MODELS up to date"
+    return 0
+  fi
+  mkdir -p "$staging" "$MODELS"
+  for kind in cpc spc; do
+    views=$([[ $kind == cpc ]] && echo cpc || echo single)
+    log "models: describe + train $kind (descriptor.views = $views)"
+    "$CYLHON" describe --quiet --config configs/models.ini --set "descriptor.views=$views" \
+      --candidates "$candidates" --out "$staging/$kind.descriptors.h5"
+    "$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views" \
+      --descriptors "$staging/$kind.descriptors.h5" --out "$staging/$kind.svm" >"$staging/$kind.train.txt"
+    xz -9 --threads=1 --stdout "$staging/$kind.svm" >"$staging/$kind.svm.xz"
+    size=$(stat -c %s "$staging/$kind.svm.xz")
+    if [[ $size -ge $((8 * 1024 * 1024)) ]]; then
+      log "models: $kind.svm.xz is $size bytes (the limit is 8 MB): not shipped"
+      return 1
+    fi
+  done
+  {
+    echo "# What produced the detectors in this folder (scripts/reproduce.sh; models/README.md)."
+    echo "inputs = $key"
+    echo "cylhon = $("$CYLHON" --version)"
+    echo "source = $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo ' (uncommitted changes)')"
+    echo "dataset = train (configs/datasets/train.ini): $candidates, sha256 $(sha256sum "$candidates" | cut -d' ' -f1)"
+    echo "options = configs/models.ini, sha256 $(sha256sum configs/models.ini | cut -d' ' -f1);" \
+      "[descriptor] and the rest: configs/default.ini's defaults"
+    grep -v '^#' configs/models.ini | grep . | sed 's/^/  /'
+    for kind in cpc spc; do
+      echo "$kind.svm.xz = descriptor.views = $([[ $kind == cpc ]] && echo cpc || echo single)," \
+        "$(stat -c %s "$staging/$kind.svm") bytes, $(stat -c %s "$staging/$kind.svm.xz") compressed"
+      sed 's/^/  /' "$staging/$kind.train.txt"
+    done
+  } >"$staging/PROVENANCE"
+  rm -f "$MODELS/PROVENANCE"
+  for kind in cpc spc; do
+    mv "$staging/$kind.svm.xz" "$MODELS/$kind.svm.xz"
+    cp "$staging/$kind.svm.descriptors" "$MODELS/$kind.svm.descriptors"
+  done
+  mv "$staging/PROVENANCE" "$MODELS/PROVENANCE"
+  log "models: $MODELS/{cpc,spc}.svm.xz written"
+}
+ship_models
+# ---- end of the shipped detectors ----
 
 log "experiments"
 "$CYLHON" experiment all --threads "$NPROC" --config configs/experiments/all.ini --set "experiment.work_dir=$WORK" \

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/xz_file.h"
 
 namespace cylhon {
 namespace {
@@ -41,7 +42,10 @@ std::map<std::string, std::string> DescriptorLayout(const DescriptorSet& set) {
   return layout;
 }
 
-std::string ModelLayoutPath(const std::string& model_path) { return model_path + ".descriptors"; }
+std::string ModelLayoutPath(const std::string& model_path) {
+  return (IsXzPath(model_path) ? model_path.substr(0, model_path.size() - 3) : model_path) +
+         ".descriptors";
+}
 
 std::string FormatModelLayout(const std::map<std::string, std::string>& layout,
                               const std::string& trained_on, const std::string& provenance) {

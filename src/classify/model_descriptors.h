@@ -18,7 +18,9 @@ namespace cylhon {
 /// Row-set options (hypotheses, views) are not part of it: they choose rows, not their meaning.
 std::map<std::string, std::string> DescriptorLayout(const DescriptorSet& set);
 
-/// \brief Where `cylhon train` records the layout of the model at `model_path`.
+/// \brief Where `cylhon train` records the layout of the model at `model_path`: beside it, with
+/// ".descriptors" appended, after dropping a ".xz" (the compressed `m.svm.xz` keeps the layout
+/// file of the `m.svm` it was made from, `m.svm.descriptors`).
 std::string ModelLayoutPath(const std::string& model_path);
 
 /// \brief The text of that file: a comment naming `trained_on` and `provenance`, then one

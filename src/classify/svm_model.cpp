@@ -1,17 +1,20 @@
 #include "classify/svm_model.h"
 
 #include <svm.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/xz_file.h"
 
 namespace cylhon {
 namespace {
@@ -149,19 +152,65 @@ SvmModel SvmModel::Train(const DescriptorSet& set, const std::vector<size_t>& ro
   return model;
 }
 
+namespace {
+
+// libsvm reads a model from a path only: a compressed model is decompressed into a private
+// temporary file, removed again when this goes out of scope.
+class DecompressedModelFile {
+ public:
+  explicit DecompressedModelFile(const std::string& xz_path) {
+    const std::string bytes = ReadXzFile(xz_path, size_t{1} << 31);
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "cylhon-model-XXXXXX").string();
+    const int fd = mkstemp(pattern.data());
+    if (fd < 0) {
+      throw Error(xz_path + ": cannot decompress: cannot create a temporary file in " +
+                  std::filesystem::temp_directory_path().string() + ": " + std::strerror(errno));
+    }
+    path_ = pattern;
+    size_t written = 0;
+    while (written < bytes.size()) {
+      const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int error_number = errno;
+        ::close(fd);
+        throw Error(xz_path + ": cannot decompress into " + path_ + ": " +
+                    WriteFailureCause(path_, error_number));
+      }
+      written += static_cast<size_t>(n);
+    }
+    ::close(fd);
+  }
+  ~DecompressedModelFile() {
+    if (!path_.empty()) std::remove(path_.c_str());
+  }
+  DecompressedModelFile(const DecompressedModelFile&) = delete;
+  DecompressedModelFile& operator=(const DecompressedModelFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
 SvmModel SvmModel::Load(const std::string& path) {
   SilenceLibsvm();
   if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such model file");
+  std::unique_ptr<DecompressedModelFile> decompressed;
+  if (IsXzPath(path)) decompressed = std::make_unique<DecompressedModelFile>(path);
+  const std::string& libsvm_path = decompressed ? decompressed->path() : path;
   {
     // libsvm complains on stderr about foreign files; refuse them before it reads.
-    std::ifstream file(path);
+    std::ifstream file(libsvm_path);
     std::string first_word;
     file >> first_word;
     if (first_word != "svm_type")
       throw Error(path + ": not a libsvm model file (expected 'svm_type' first)");
   }
   auto impl = std::make_unique<Impl>();
-  impl->model = svm_load_model(path.c_str());
+  impl->model = svm_load_model(libsvm_path.c_str());
   if (impl->model == nullptr) throw Error(path + ": not a libsvm model file");
   impl->FindHumanIndex(path);
   SvmModel model;

@@ -43,8 +43,9 @@ class SvmModel {
   /// cylhon::Error when the rows hold a single class or libsvm refuses the parameters.
   static SvmModel Train(const DescriptorSet& set, const std::vector<size_t>& rows,
                         const SvmTrainParams& params, uint64_t seed);
-  /// \brief Reads a libsvm model file; throws cylhon::Error naming `path` when it is not one, or
-  /// not a two-class model with labels 0 and 1.
+  /// \brief Reads a libsvm model file, or an xz-compressed one when `path` ends in ".xz" (as the
+  /// shipped models/ are); throws cylhon::Error naming `path` when it is not one, or not a two-class
+  /// model with labels 0 and 1.
   static SvmModel Load(const std::string& path);
   /// \brief Writes the model in libsvm's format to `path` atomically (temporary name, then rename).
   void Save(const std::string& path) const;

@@ -1,5 +1,6 @@
-// cylhon detect --recording DIR --model M --out detections.csv [--method scan|clusters]: where the
-// people are in every frame of a recording, labels.csv or not (detect/detect.h). Refuses a model
+// cylhon detect --recording DIR [--model M] --out detections.csv [--method scan|clusters]: where the
+// people are in every frame of a recording, labels.csv or not (detect/detect.h). Without --model,
+// the shipped model for the recording's Kinect count (detect/default_models.h). Refuses a model
 // whose layout file (model.svm.descriptors) differs from the [descriptor] options. Owns [scan].
 #include <chrono>
 #include <cstdio>
@@ -12,8 +13,10 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "descriptor/describe.h"
+#include "detect/default_models.h"
 #include "detect/detect.h"
 #include "io/calibration_file.h"
+#include "io/recording.h"
 
 namespace cylhon::cli {
 namespace {
@@ -43,12 +46,6 @@ void CheckModelLayout(const SvmModel& model, const std::string& model_path,
 int RunDetect(const CommandContext& context) {
   const std::string recording = RequiredArg(context, "recording");
   const std::string out_path = RequiredArg(context, "out");
-  if (!context.args.count("model")) {
-    throw UsageError(
-        "cylhon detect: --model is required (no default model ships yet: train one with cylhon "
-        "train)");
-  }
-  const std::string model_path = context.args["model"].as<std::string>();
   const DetectMethod method = ParseDetectMethod(context.args["method"].as<std::string>());
   const ReconstructOptions reconstruct = ReconstructOptionsBinding().Parse(context.config);
   const DescriptorOptions descriptor = DescriptorOptionsBinding().Parse(context.config);
@@ -61,6 +58,16 @@ int RunDetect(const CommandContext& context) {
     calibration_path = recording + "/calibration.yml";
   } else {
     calibration_path = recording + "/calibration_initial.yml";
+  }
+  // Without --model: the shipped one for this many Kinects (a single view and a complete cloud
+  // look different enough that a model of one kind misses people in the other).
+  const int kinect_count = ReadRecordingInfo(recording).kinect_count;
+  const std::string model_path = context.args.count("model")
+                                     ? context.args["model"].as<std::string>()
+                                     : FindDefaultModel(kinect_count);
+  if (!context.args.count("model")) {
+    spdlog::info("detect: {} Kinect(s): the shipped {} model {}", kinect_count,
+                 DefaultModelKindName(DefaultModelFor(kinect_count)), model_path);
   }
   const SvmModel model = SvmModel::Load(model_path);
   CheckModelLayout(model, model_path, descriptor);
@@ -89,8 +96,13 @@ const bool kRegistered =
     RegisterCommand(
         {"detect",
          "where the people are in every frame of a recording (detections.csv)",
-         "cylhon detect --recording DIR --model M --out detections.csv "
+         "cylhon detect --recording DIR [--model M] --out detections.csv "
          "[--method scan|clusters] [--calibration FILE]\n\n"
+         "Without --model, the model shipped in models/ ($CYLHON_MODELS_DIR when set, else the "
+         "source\ntree's models/; written by make reproduce) for the recording's Kinect count: "
+         "1 Kinect ->\nspc.svm.xz (trained on single views), 2 or more -> cpc.svm.xz (trained on "
+         "complete clouds);\nthis cylhon reads them from " +
+             DefaultModelsDir() + ".\n"
          "detections.csv: session,frame,x_m,y_m,score,facing_deg,method, one row per "
          "person found\n(x_m, y_m on the floor in the world frame; facing_deg the best "
          "hypothesis's azimuth);\nonly the header when nobody is found. labels.csv is not "
@@ -101,7 +113,10 @@ const bool kRegistered =
          [](po::options_description& options) {
            options.add_options()("recording", po::value<std::string>(),
                                  "the recording folder (cylhon import or simulate)")(
-               "model", po::value<std::string>(), "libsvm model from cylhon train")(
+               "model", po::value<std::string>(),
+               "libsvm model from cylhon train (.svm, or .svm.xz); default: the shipped model "
+               "for the recording's Kinect count (models/spc.svm.xz for 1, models/cpc.svm.xz "
+               "for more)")(
                "out", po::value<std::string>(), "detections.csv to write")(
                "method", po::value<std::string>()->default_value("scan"),
                "scan (dense cylinder scan + NMS) or clusters (one cylinder per cluster)")(

@@ -60,7 +60,8 @@ const bool kRegistered = RegisterCommand(
      "frame 0 (the largest plane within reconstruct.floor_max_tilt_deg of the camera's -y) and "
      "the\n"
      "intrinsics come from the ONI's field of view or are fitted to the PCD's organized points.\n"
-     "Then: cylhon detect --recording DIR --model M --out detections.csv",
+     "Then: cylhon detect --recording DIR --out detections.csv (the shipped model for its Kinect "
+     "count, or --model M)",
      [](po::options_description& options) {
        options.add_options()("out", po::value<std::string>(),
                              "the recording folder to create (must not exist)");

@@ -257,7 +257,7 @@ const bool kRegistered = RegisterCommand(
      [](po::options_description& options) {
        options.add_options()("path", po::value<std::string>(),
                              "a recording folder, a .h5 store, or an .oni, .pcd, calibration .yml, "
-                             "config .ini or model .svm file")(
+                             "config .ini or model .svm (or .svm.xz) file")(
            "preview", po::value<std::string>(),
            "recording: write a PNG contact sheet (depth + RGB per Kinect, top view of the fused "
            "cloud)")("session", po::value<std::string>()->default_value(""),

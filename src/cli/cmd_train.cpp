@@ -12,6 +12,7 @@
 #include "core/log.h"
 #include "core/version.h"
 #include "io/stores.h"
+#include "io/xz_file.h"
 
 namespace cylhon::cli {
 namespace {
@@ -19,6 +20,11 @@ namespace {
 int RunTrain(const CommandContext& context) {
   const std::string descriptors_path = RequiredArg(context, "descriptors");
   const std::string model_path = RequiredArg(context, "out");
+  if (IsXzPath(model_path)) {
+    throw UsageError("cylhon train: --out " + model_path +
+                     ": writes a plain libsvm model; compress it afterwards (xz -k " +
+                     model_path.substr(0, model_path.size() - 3) + ")");
+  }
   const SvmOptions options = SvmOptionsBinding().Parse(context.config);
   const DescriptorSet set = ReadDescriptors(descriptors_path);
   spdlog::info("train: {} rows of dimension {} from {}", set.rows(), set.dimension,

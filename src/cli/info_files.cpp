@@ -125,7 +125,7 @@ bool InfoSingleFile(const std::string& path) {
     InfoCalibration(path);
   } else if (extension == ".ini") {
     InfoConfig(path);
-  } else if (extension == ".svm") {
+  } else if (extension == ".svm" || (path.size() > 7 && path.substr(path.size() - 7) == ".svm.xz")) {
     InfoModel(path);
   } else {
     return false;

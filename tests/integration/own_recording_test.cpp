@@ -1,8 +1,9 @@
 // A user's own captures through the real CLI (issue 17): one Kinect's PCD frames with no labels.csv
 // -> cylhon import --estimate-floor -> reconstruct -> describe -> detect. The model is a real
 // libsvm model trained here by `cylhon train` on a tiny labelled recording of analytic scenes
-// (crude people: vertical cylinders; objects: boxes; tests/support/synthetic_capture.h), since no
-// trained detector ships yet. Seconds.
+// (crude people: vertical cylinders; objects: boxes; tests/support/synthetic_capture.h), so the
+// test does not depend on the shipped models (detect without --model: default_model_test.cpp).
+// Seconds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -214,8 +215,6 @@ TEST_F(OwnRecording, BadInputsAreRefusedNamingTheFile) {
             std::string::npos)
       << message;
   EXPECT_FALSE(fs::exists(out));
-  // detect without a model is bad usage (no default model ships yet).
-  Cylhon("detect --recording " + recording_ + " --out " + dir_->File("x.csv"), 2);
   // A model of another descriptor layout is refused naming the option.
   const std::string refused =
       Cylhon("detect --set descriptor.radial_cuts=4 --recording " + recording_ + " --model " +
