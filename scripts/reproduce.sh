@@ -115,7 +115,7 @@ done
 # cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/models and moved into
 # MODELS with PROVENANCE last, so a present PROVENANCE means a complete set.
 ship_models() {
-  local candidates=$WORK/candidates/train.h5 staging=$WORK/models kind views key size
+  local candidates=$WORK/candidates/train.h5 staging=$WORK/shipped_models kind views key size
   local files=(cpc.svm.xz cpc.svm.descriptors spc.svm.xz spc.svm.descriptors)
   key=$({ sha256sum "$candidates" configs/models.ini | cut -d' ' -f1; "$CYLHON" --version; } |
     sha256sum | cut -d' ' -f1)

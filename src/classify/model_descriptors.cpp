@@ -24,6 +24,16 @@ bool SplitAssignment(const std::string& line, std::string* key, std::string* val
   return !key->empty();
 }
 
+// [descriptor] keys that choose which rows are made (how many orientation hypotheses, the
+// true-front rows, which views, which candidates are skipped), not what an index means: a model
+// trained on single views scores the single view of a one-Kinect recording described with the
+// default views = cpc. Layout files written before these were left out still hold them; they are
+// ignored when comparing.
+bool IsRowSetKey(const std::string& key) {
+  return key == "descriptor.hypotheses" || key == "descriptor.true_front_rows" ||
+         key == "descriptor.views" || key == "descriptor.min_points";
+}
+
 }  // namespace
 
 std::map<std::string, std::string> DescriptorLayout(const DescriptorSet& set) {
@@ -36,7 +46,8 @@ std::map<std::string, std::string> DescriptorLayout(const DescriptorSet& set) {
     std::istringstream lines(options->second);
     std::string line, key, value;
     while (std::getline(lines, line)) {
-      if (SplitAssignment(line, &key, &value)) layout["descriptor." + key] = value;
+      if (SplitAssignment(line, &key, &value) && !IsRowSetKey("descriptor." + key))
+        layout["descriptor." + key] = value;
     }
   }
   return layout;
@@ -90,7 +101,7 @@ void CheckSameLayout(const std::map<std::string, std::string>& layout,
   // 4 but the model was trained on 5" says what to change.
   std::vector<std::string> order = {"descriptor"};
   for (const auto& [key, unused] : keys) {
-    if (key != "descriptor" && key != "dimension") order.push_back(key);
+    if (key != "descriptor" && key != "dimension" && !IsRowSetKey(key)) order.push_back(key);
   }
   order.push_back("dimension");
   for (const std::string& key : order) {

@@ -15,7 +15,9 @@ namespace cylhon {
 /// \brief The keys that fix what each descriptor index means: "dimension", "descriptor" (the kind:
 /// "cylinder" for ours, else the global baseline's name) and "descriptor.<key>" for each layout
 /// option in the store's `descriptor_options` attribute (height, radius, cuts, polyhedron, ...).
-/// Row-set options (hypotheses, views) are not part of it: they choose rows, not their meaning.
+/// Row-set options (hypotheses, true_front_rows, views, min_points) are not part of it: they choose
+/// rows, not their meaning (a single-view model scores a one-Kinect recording described with
+/// views = cpc).
 std::map<std::string, std::string> DescriptorLayout(const DescriptorSet& set);
 
 /// \brief Where `cylhon train` records the layout of the model at `model_path`: beside it, with
@@ -35,7 +37,7 @@ std::map<std::string, std::string> ParseModelLayout(const std::string& text,
 
 /// \brief Throws cylhon::Error naming `descriptors_path`, the first differing key and both values
 /// when `layout` (of the descriptors to score) differs from `model_layout` (read from
-/// `model_layout_path`).
+/// `model_layout_path`). Row-set keys in `model_layout` (older layout files) are ignored.
 void CheckSameLayout(const std::map<std::string, std::string>& layout,
                      const std::map<std::string, std::string>& model_layout,
                      const std::string& descriptors_path, const std::string& model_layout_path);

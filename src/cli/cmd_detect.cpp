@@ -102,7 +102,7 @@ const bool kRegistered =
          "source\ntree's models/; written by make reproduce) for the recording's Kinect count: "
          "1 Kinect ->\nspc.svm.xz (trained on single views), 2 or more -> cpc.svm.xz (trained on "
          "complete clouds);\nthis cylhon reads them from " +
-             DefaultModelsDir() + ".\n"
+             DefaultModelsDir() + ".\n\n"
          "detections.csv: session,frame,x_m,y_m,score,facing_deg,method, one row per "
          "person found\n(x_m, y_m on the floor in the world frame; facing_deg the best "
          "hypothesis's azimuth);\nonly the header when nobody is found. labels.csv is not "

@@ -34,6 +34,14 @@ TEST(ModelDescriptors, LayoutHoldsKindDimensionAndLayoutOptionsOnly) {
   EXPECT_EQ(layout.at("descriptor.radius_m"), "0.5");
   EXPECT_EQ(layout.at("descriptor.radial_cuts"), "5");
   EXPECT_EQ(layout.count("descriptor.hypotheses"), 0u);
+  // The row-set keys of the descriptor_options text (as cylhon describe writes it) are left out.
+  const auto described = DescriptorLayout(Described(
+      "radius_m = 0.5\nhypotheses = 8\ntrue_front_rows = true\nviews = single\nmin_points = 5\n",
+      1280));
+  EXPECT_EQ(described.count("descriptor.radius_m"), 1u);
+  for (const std::string key : {"hypotheses", "true_front_rows", "views", "min_points"}) {
+    EXPECT_EQ(described.count("descriptor." + key), 0u) << key;
+  }
   DescriptorSet global;
   global.dimension = 308;
   global.attributes["descriptor"] = "vfh";
@@ -66,6 +74,14 @@ TEST(ModelDescriptors, SameLayoutPassesAndADifferentOneNamesTheKey) {
   DescriptorSet more_hypotheses = trained;
   more_hypotheses.attributes["descriptor.hypotheses"] = "8";
   EXPECT_EQ(LayoutError(more_hypotheses, trained), "");
+  // A single-view model scores descriptors made with views = cpc, even from an older layout file
+  // that lists the row-set keys.
+  auto older_file = DescriptorLayout(trained);
+  older_file["descriptor.views"] = "single";
+  older_file["descriptor.hypotheses"] = "4";
+  EXPECT_NO_THROW(CheckSameLayout(
+      DescriptorLayout(Described("radius_m = 0.5\nradial_cuts = 5\nviews = cpc\n", 1280)),
+      older_file, "scored.h5", "m.svm.descriptors"));
   const std::string error =
       LayoutError(Described("radius_m = 0.5\nradial_cuts = 4\n", 1024), trained);
   EXPECT_NE(error.find("scored.h5: descriptor.radial_cuts is 4 but the model was trained on 5"),
