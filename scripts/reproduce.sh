@@ -117,6 +117,7 @@ done
 ship_models() {
   local candidates=$WORK/candidates/train.h5 staging=$WORK/shipped_models kind views key size
   local files=(cpc.svm.xz cpc.svm.descriptors spc.svm.xz spc.svm.descriptors)
+  if [[ ! -f $candidates ]]; then log "models: $candidates is missing"; return 1; fi
   key=$({ sha256sum "$candidates" configs/models.ini | cut -d' ' -f1; "$CYLHON" --version; } |
     sha256sum | cut -d' ' -f1)
   local complete=1
