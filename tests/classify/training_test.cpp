@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -204,6 +205,54 @@ TEST(SvmModel, LoadRefusesWhatIsNotAModel) {
   EXPECT_THROW(SvmModel::Load(folder + "/missing.svm"), Error);
   std::ofstream(folder + "/junk.svm") << "this is not a model\n";
   EXPECT_THROW(SvmModel::Load(folder + "/junk.svm"), Error);
+  std::filesystem::remove_all(folder);
+}
+
+// The shipped models are xz-compressed (models/*.svm.xz): loading one gives the model it was made
+// from, leaves no decompressed copy behind, and a damaged one is refused naming the .xz file.
+TEST(SvmModel, CompressedModelLoadsAsTheOriginalAndDamageIsNamed) {
+  const DescriptorSet train = MakeProblem(6, 4, 4, "");
+  SvmOptions options;
+  options.grid_search = false;
+  options.c = 4.0;
+  options.gamma = 0.5;
+  const SvmModel trained = TrainClassifier(train, options, 3);
+  const std::string folder = TempFolder("svm_xz");
+  trained.Save(folder + "/model.svm");
+  ASSERT_EQ(std::system(("xz --threads=1 " + folder + "/model.svm").c_str()), 0);
+  const auto temporary_models = [] {
+    int count = 0;
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
+      count += entry.path().filename().string().rfind("cylhon-model-", 0) == 0;
+    }
+    return count;
+  };
+  const int before = temporary_models();
+  const SvmModel loaded = SvmModel::Load(folder + "/model.svm.xz");
+  EXPECT_EQ(temporary_models(), before);
+  EXPECT_EQ(loaded.support_vectors(), trained.support_vectors());
+  const DescriptorSet test = MakeProblem(7, 3, 3, "");
+  for (size_t row = 0; row < test.rows(); ++row) {
+    EXPECT_EQ(loaded.Score(test.Row(row), test.dimension),
+              trained.Score(test.Row(row), test.dimension));
+  }
+  std::string bytes;
+  {
+    std::ifstream in(folder + "/model.svm.xz", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(folder + "/cut.svm.xz", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  try {
+    SvmModel::Load(folder + "/cut.svm.xz");
+    ADD_FAILURE() << "a truncated model loaded";
+  } catch (const Error& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(folder + "/cut.svm.xz: ", 0), 0u) << error.what();
+  }
+  // Plain text named .xz is not a compressed model.
+  std::ofstream(folder + "/plain.svm.xz") << "svm_type c_svc\n";
+  EXPECT_THROW(SvmModel::Load(folder + "/plain.svm.xz"), Error);
+  EXPECT_EQ(temporary_models(), before);
   std::filesystem::remove_all(folder);
 }
 
