@@ -1,12 +1,13 @@
 // detect/default_models.h: which shipped model a recording's Kinect count picks, where it is looked
 // for ($CYLHON_MODELS_DIR), and the error naming the expected path when it is absent.
+#include "detect/default_models.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <fstream>
 
 #include "core/error.h"
-#include "detect/default_models.h"
 #include "support/temp_dir.h"
 
 namespace cylhon {
@@ -56,8 +57,7 @@ TEST(DefaultModels, AnAbsentModelIsAnErrorNamingTheExpectedPath) {
   testing::TempDir dir("default_models_absent");
   const ModelsDir models(dir.path().string());
   for (int kinects : {1, 3}) {
-    const std::string expected =
-        dir.File(kinects == 1 ? "spc.svm.xz" : "cpc.svm.xz");
+    const std::string expected = dir.File(kinects == 1 ? "spc.svm.xz" : "cpc.svm.xz");
     try {
       FindDefaultModel(kinects);
       ADD_FAILURE() << "found a model in an empty folder";

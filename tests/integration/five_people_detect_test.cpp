@@ -1,8 +1,9 @@
-// Issue 17's "done when" on a real frame: PCL's five_people.pcd (one Kinect v1, five people seen from
-// behind, two nearly touching; data/pcl/PROVENANCE.md) through `cylhon import --estimate-floor` and
-// `cylhon detect` with the shipped single-view model at the default settings finds the five people
-// within 0.3 m on the floor and nothing else within 3.5 m of the camera. Skipped while no model
-// ships (before `make reproduce` has written models/spc.svm.xz, or $CYLHON_MODELS_DIR's).
+// Issue 17's "done when" on a real frame: PCL's five_people.pcd (one Kinect v1, five people seen
+// from behind, two nearly touching; data/pcl/PROVENANCE.md) through `cylhon import
+// --estimate-floor` and `cylhon detect` with the shipped single-view model at the default settings
+// finds the five people within 0.3 m on the floor and nothing else within 3.5 m of the camera.
+// Skipped while no model ships (before `make reproduce` has written models/spc.svm.xz, or
+// $CYLHON_MODELS_DIR's).
 //
 // The people's positions: the floor centroids of the five person candidates that
 // tests/cpc/five_people_test.cpp's reconstruction (cluster_tolerance_m = 0.025, each person its own
@@ -41,9 +42,9 @@ TEST(FivePeopleDetect, ImportThenDetectFindsTheFivePeople) {
             0)
       << output;
   const std::string csv = dir.File("detections.csv");
-  ASSERT_EQ(testing::RunCommand(std::string(CYLHON_BINARY) + " detect --recording " + recording +
-                                    " --out " + csv,
-                                &output),
+  ASSERT_EQ(testing::RunCommand(
+                std::string(CYLHON_BINARY) + " detect --recording " + recording + " --out " + csv,
+                &output),
             0)
       << output;
   std::printf("%s", output.c_str());
@@ -82,8 +83,8 @@ TEST(FivePeopleDetect, ImportThenDetectFindsTheFivePeople) {
     person_matched[best_person] = detection_matched[best_detection] = true;
   }
   for (int p = 0; p < 5; ++p) {
-    EXPECT_TRUE(person_matched[p]) << "no detection within 0.3 m of the person at "
-                                   << kPeople[p].transpose();
+    EXPECT_TRUE(person_matched[p])
+        << "no detection within 0.3 m of the person at " << kPeople[p].transpose();
   }
   for (size_t d = 0; d < detections.size(); ++d) {
     if (!detection_matched[d]) {

@@ -1,5 +1,7 @@
 // io/xz_file.h: what `xz` compressed comes back byte for byte; damaged or foreign files are refused
 // naming the file.
+#include "io/xz_file.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -7,7 +9,6 @@
 #include <random>
 
 #include "core/error.h"
-#include "io/xz_file.h"
 #include "support/temp_dir.h"
 
 namespace cylhon {
