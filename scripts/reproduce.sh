@@ -112,7 +112,7 @@ done
 # experiment run then still leaves them. cpc: the complete point clouds (for recordings of several
 # Kinects); spc: the single Kinect views, the Kinects pooled (for one Kinect). Skipped when
 # MODELS/PROVENANCE records the same inputs (the train candidates' bytes, configs/models.ini, this
-# cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/models and moved into
+# cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/shipped_models, moved into
 # MODELS with PROVENANCE last, so a present PROVENANCE means a complete set.
 ship_models() {
   local candidates=$WORK/candidates/train.h5 staging=$WORK/shipped_models kind views key size
