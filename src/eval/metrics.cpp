@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -122,11 +123,15 @@ Interval BootstrapInterval(const std::vector<double>& scores, const std::vector<
     const double value = statistic(resampled_scores, resampled_truth);
     if (!std::isnan(value)) values.push_back(value);
   }
-  if (values.empty()) return interval;
-  std::sort(values.begin(), values.end());
-  interval.low = Quantile(values, 0.5 * (1.0 - level));
-  interval.high = Quantile(values, 1.0 - 0.5 * (1.0 - level));
+  SetPercentileBounds(std::move(values), level, &interval);
   return interval;
+}
+
+void SetPercentileBounds(std::vector<double> replicates, double level, Interval* interval) {
+  if (replicates.empty()) return;
+  std::sort(replicates.begin(), replicates.end());
+  interval->low = Quantile(replicates, 0.5 * (1.0 - level));
+  interval->high = Quantile(replicates, 1.0 - 0.5 * (1.0 - level));
 }
 
 ClassificationSummary SummariseClassification(const std::vector<double>& scores,

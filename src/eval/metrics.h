@@ -61,6 +61,12 @@ struct Interval {
   double high = 0.0;   // 97.5th percentile
 };
 
+/// \brief The percentile bounds of bootstrap replicates: low and high become the (1 − level)/2 and
+/// 1 − (1 − level)/2 quantiles of `replicates` (sorted here); the interval is left as it is when
+/// there are none. Every bootstrap of this project (BootstrapInterval, eval/paired_bootstrap.h)
+/// ends so.
+void SetPercentileBounds(std::vector<double> replicates, double level, Interval* interval);
+
 /// \brief A statistic of (scores, truth), e.g. the AUC or the F1 at a threshold.
 using Statistic =
     std::function<double(const std::vector<double>& scores, const std::vector<bool>& is_human)>;

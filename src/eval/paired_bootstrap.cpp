@@ -1,6 +1,6 @@
 #include "eval/paired_bootstrap.h"
 
-#include <algorithm>
+#include <utility>
 #include <cmath>
 #include <random>
 
@@ -32,10 +32,7 @@ Interval PairedBootstrapDifference(const std::vector<double>& scores_a,
     const double difference = statistic(a, truth) - statistic(b, truth);
     if (!std::isnan(difference)) differences.push_back(difference);
   }
-  if (differences.empty()) return interval;
-  std::sort(differences.begin(), differences.end());
-  interval.low = Quantile(differences, 0.5 * (1.0 - level));
-  interval.high = Quantile(differences, 1.0 - 0.5 * (1.0 - level));
+  SetPercentileBounds(std::move(differences), level, &interval);
   return interval;
 }
 
@@ -81,10 +78,7 @@ Interval PairedClusterBootstrapDifference(const ClusteredScores& a, const Cluste
     const double difference = statistic(scores_a, truth_a) - statistic(scores_b, truth_b);
     if (!std::isnan(difference)) differences.push_back(difference);
   }
-  if (differences.empty()) return interval;
-  std::sort(differences.begin(), differences.end());
-  interval.low = Quantile(differences, 0.5 * (1.0 - level));
-  interval.high = Quantile(differences, 1.0 - 0.5 * (1.0 - level));
+  SetPercentileBounds(std::move(differences), level, &interval);
   return interval;
 }
 
