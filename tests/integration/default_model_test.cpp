@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "support/cylhon_command.h"
 #include "support/synthetic_capture.h"
 #include "support/temp_dir.h"
 
@@ -17,15 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// cylhon with `environment` ("NAME=value ...", may be empty) in front; checks the exit status.
-std::string Cylhon(const std::string& arguments, int expected = 0,
-                   const std::string& environment = "") {
-  std::string output;
-  const int status = testing::RunCommand(
-      environment + " " + std::string(CYLHON_BINARY) + " " + arguments, &output);
-  EXPECT_EQ(status, expected) << environment << " " << arguments << "\n" << output;
-  return output;
-}
+using testing::Cylhon;
 
 // Two people and a box, then two people: the recordings detect runs on.
 const std::vector<testing::LabelledScene> kScenes = {

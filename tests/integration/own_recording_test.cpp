@@ -13,6 +13,7 @@
 
 #include "io/calibration_file.h"
 #include "io/stores.h"
+#include "support/cylhon_command.h"
 #include "support/synthetic_capture.h"
 #include "support/temp_dir.h"
 
@@ -21,12 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Cylhon(const std::string& arguments, int expected = 0) {
-  std::string output;
-  const int status = testing::RunCommand(std::string(CYLHON_BINARY) + " " + arguments, &output);
-  EXPECT_EQ(status, expected) << arguments << "\n" << output;
-  return output;
-}
+using testing::Cylhon;
 
 struct CsvDetection {
   std::string session;

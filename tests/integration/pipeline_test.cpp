@@ -11,6 +11,7 @@
 #include "io/recording.h"
 #include "io/stores.h"
 #include "sim/assets.h"
+#include "support/cylhon_command.h"
 #include "support/temp_dir.h"
 
 namespace cylhon {
@@ -18,12 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Cylhon(const std::string& arguments, int expected = 0) {
-  std::string output;
-  const int status = testing::RunCommand(std::string(CYLHON_BINARY) + " " + arguments, &output);
-  EXPECT_EQ(status, expected) << arguments << "\n" << output;
-  return output;
-}
+using testing::Cylhon;
 
 class Pipeline : public ::testing::Test {
  protected:
