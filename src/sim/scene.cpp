@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -183,6 +184,24 @@ Scene ComposeScene(const SceneOptions& options, const AssetSource& assets, const
   return scene;
 }
 
+namespace {
+
+/// Whether a footprint of `radius_m` at (x, y), `centre_distance_m` from the centre, stays
+/// `centre_gap_m` off the keep-out disk and clutter_clearance_m off every placement of `others`.
+bool FootprintFree(const SceneOptions& options, double x_m, double y_m, double radius_m,
+                   double centre_distance_m, double keep_out_radius_m, double centre_gap_m,
+                   std::initializer_list<const std::vector<Placement>*> others) {
+  if (!(centre_distance_m >= keep_out_radius_m + radius_m + centre_gap_m)) return false;
+  for (const std::vector<Placement>* placements : others)
+    for (const Placement& other : *placements)
+      if (!(std::hypot(x_m - other.x_m, y_m - other.y_m) >=
+            radius_m + other.radius_m + options.clutter_clearance_m))
+        return false;
+  return true;
+}
+
+}  // namespace
+
 std::vector<Placement> PlaceClutter(const SceneOptions& options,
                                     const std::vector<const AssetEntry*>& pool, int count,
                                     double keep_out_radius_m, uint64_t seed,
@@ -226,17 +245,11 @@ std::vector<Placement> PlaceClutter(const SceneOptions& options,
       }
       const Placement candidate =
           Place(entry, r * std::cos(a), r * std::sin(a), 360.0 * unit(rng), 1.0, 1.0);
-      const double centre_distance = std::hypot(candidate.x_m, candidate.y_m);
-      const double clearance =
+      const double centre_gap =
           adjacent ? options.adjacent_gap_min_m - 1e-9 : options.clutter_clearance_m;
-      bool free = centre_distance >= keep_out_radius_m + candidate.radius_m + clearance;
-      for (const std::vector<Placement>* others :
-           std::initializer_list<const std::vector<Placement>*>{&placed, &occupied})
-        for (const Placement& other : *others) {
-          free = free && std::hypot(candidate.x_m - other.x_m, candidate.y_m - other.y_m) >=
-                             candidate.radius_m + other.radius_m + options.clutter_clearance_m;
-        }
-      if (free) {
+      if (FootprintFree(options, candidate.x_m, candidate.y_m, candidate.radius_m,
+                        std::hypot(candidate.x_m, candidate.y_m), keep_out_radius_m, centre_gap,
+                        {&placed, &occupied})) {
         placed.push_back(candidate);
         break;
       }
@@ -253,11 +266,8 @@ bool FindFreeSpot(const SceneOptions& options, double radius_m, double keep_out_
   for (int attempt = 0; attempt < 200; ++attempt) {
     const double r = options.clutter_area_radius_m * std::sqrt(unit(rng)), a = 2 * M_PI * unit(rng);
     const double x = r * std::cos(a), y = r * std::sin(a);
-    bool free = r >= keep_out_radius_m + radius_m + options.clutter_clearance_m;
-    for (const Placement& other : occupied)
-      free = free && std::hypot(x - other.x_m, y - other.y_m) >=
-                         radius_m + other.radius_m + options.clutter_clearance_m;
-    if (free) {
+    if (FootprintFree(options, x, y, radius_m, r, keep_out_radius_m, options.clutter_clearance_m,
+                      {&occupied})) {
       *x_m = x, *y_m = y;
       return true;
     }
