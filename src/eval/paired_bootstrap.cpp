@@ -1,8 +1,8 @@
 #include "eval/paired_bootstrap.h"
 
-#include <utility>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "core/error.h"
 #include "core/rng.h"

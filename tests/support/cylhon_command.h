@@ -15,8 +15,7 @@ inline std::string Cylhon(const std::string& arguments, int expected = 0,
                           const std::string& environment = "") {
   const std::string prefix = environment.empty() ? "" : environment + " ";
   std::string output;
-  const int status =
-      RunCommand(prefix + std::string(CYLHON_BINARY) + " " + arguments, &output);
+  const int status = RunCommand(prefix + std::string(CYLHON_BINARY) + " " + arguments, &output);
   EXPECT_EQ(status, expected) << prefix << arguments << "\n" << output;
   return output;
 }
