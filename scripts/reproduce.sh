@@ -22,7 +22,7 @@ while [[ $# -gt 0 ]]; do
 done
 CYLHON=$BUILD/cylhon
 NPROC=$(nproc 2>/dev/null || echo 2)
-DATASETS=(train test_hard test_easy scenes)
+DATASETS=(train test_hard test_easy scenes crowd)
 log() { echo "[reproduce $(date +%H:%M:%S)] $*"; }
 
 stage_built() {  # a subcommand whose stage is not built exits 2 with "not built yet"

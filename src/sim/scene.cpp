@@ -54,6 +54,11 @@ const OptionsBinding<SceneOptions>& SceneOptionsBinding() {
              "labelled human)")
         .Int("extra_people_max", &SceneOptions::extra_people_max, 0, 8,
              "human sessions: most further MakeHuman people")
+        .Real("extra_people_beside_share", &SceneOptions::extra_people_beside_share, 0.0, 1.0,
+              "of the further people, this share stands right beside a person already placed "
+              "(the subject or a further person): people nearly touching")
+        .Real("extra_people_beside_gap_max_m", &SceneOptions::extra_people_beside_gap_max_m, 0.0,
+              1.0, "people placed beside another: largest gap between the two footprints (m)")
         .Flag("clutter_in_object_sessions", &SceneOptions::clutter_in_object_sessions,
               "clutter also in the sessions whose subject is an object (false: only around people, "
               "so the object sessions keep one negative per frame)")
@@ -268,6 +273,30 @@ bool FindFreeSpot(const SceneOptions& options, double radius_m, double keep_out_
     const double x = r * std::cos(a), y = r * std::sin(a);
     if (FootprintFree(options, x, y, radius_m, r, keep_out_radius_m, options.clutter_clearance_m,
                       {&occupied})) {
+      *x_m = x, *y_m = y;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool FindSpotBeside(const SceneOptions& options, double radius_m,
+                    const std::vector<Placement>& anchors, double gap_max_m, uint64_t rng_seed,
+                    double* x_m, double* y_m) {
+  if (anchors.empty()) return false;
+  Rng rng(rng_seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const Placement& anchor =
+        anchors[static_cast<size_t>(unit(rng) * anchors.size()) % anchors.size()];
+    const double distance = anchor.radius_m + radius_m + gap_max_m * unit(rng);
+    const double a = 2 * M_PI * unit(rng);
+    const double x = anchor.x_m + distance * std::cos(a), y = anchor.y_m + distance * std::sin(a);
+    if (!(std::hypot(x, y) + radius_m <= options.clutter_area_radius_m)) continue;
+    bool free = true;
+    for (const Placement& other : anchors)
+      free = free && std::hypot(x - other.x_m, y - other.y_m) >= radius_m + other.radius_m - 1e-9;
+    if (free) {
       *x_m = x, *y_m = y;
       return true;
     }

@@ -36,15 +36,18 @@ struct SceneOptions {
   double clutter_max_radius_m =
       0.6;                   // clutter assets with a larger footprint radius are not used (m)
   int adjacent_clutter = 0;  // of the clutter, this many stand right beside the subject's area
-  double adjacent_gap_min_m = 0.02;  // gap between their footprint and the subject's area (m) ...
-  double adjacent_gap_max_m = 0.35;  // ... drawn in [min, max]
+  double adjacent_gap_min_m = 0.02;   // gap between their footprint and the subject's area (m) ...
+  double adjacent_gap_max_m = 0.35;   // ... drawn in [min, max]
   double adjacent_in_view_share = 0;  // of the adjacent pieces, this share stands between the
                                       // subject and a Kinect (its azimuth ± 15°): occlusion
-  double adjacent_min_height_m = 0;  // adjacent pieces are drawn among the assets this tall
+  double adjacent_min_height_m = 0;   // adjacent pieces are drawn among the assets this tall
   int extra_people_min = 0;  // further MakeHuman people standing about in a human session ...
   int extra_people_max = 0;  // ... drawn in [min, max] (several people in a room)
-  bool clutter_in_object_sessions = true;  // false: clutter only around people
-  std::string seat_ids;      // seated MakeHuman people sit on one of these (comma list); "" stool
+  double extra_people_beside_share = 0;  // of the further people, this share stands right beside
+                                         // one already placed (the subject or a further person)
+  double extra_people_beside_gap_max_m = 0.1;  // ... footprints this far apart at most (m)
+  bool clutter_in_object_sessions = true;      // false: clutter only around people
+  std::string seat_ids;  // seated MakeHuman people sit on one of these (comma list); "" stool
 };
 const OptionsBinding<SceneOptions>& SceneOptionsBinding();
 
@@ -109,6 +112,13 @@ std::vector<Placement> PlaceClutter(const SceneOptions& options,
 bool FindFreeSpot(const SceneOptions& options, double radius_m, double keep_out_radius_m,
                   const std::vector<Placement>& occupied, uint64_t rng_seed, double* x_m,
                   double* y_m);
+
+/// \brief A spot for a footprint of `radius_m` right beside one of `anchors` (drawn uniformly;
+/// footprints gap_max_m apart at most, e.g. people nearly touching), overlapping none of them and
+/// within the clutter area, or false after 200 tries; `rng_seed` names the draws.
+bool FindSpotBeside(const SceneOptions& options, double radius_m,
+                    const std::vector<Placement>& anchors, double gap_max_m, uint64_t rng_seed,
+                    double* x_m, double* y_m);
 
 /// \brief Appends `meshes` (asset frame) placed by `placement` to the scene; returns the index of
 /// the first.

@@ -384,9 +384,10 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
         if (label_class == "human" && scene.extra_people_max > 0) {
           // Drawn from their own stream, so the subject's and the clutter's draws stay as before.
           Rng extra_rng(SeedFor(run_seed, dataset.split + "/extra_people/" + draws));
-          const int count = scene.extra_people_min +
-                            static_cast<int>(std::uniform_real_distribution<double>(0, 1)(extra_rng) *
-                                             (scene.extra_people_max - scene.extra_people_min + 1));
+          const int count =
+              scene.extra_people_min +
+              static_cast<int>(std::uniform_real_distribution<double>(0, 1)(extra_rng) *
+                               (scene.extra_people_max - scene.extra_people_min + 1));
           for (int j = 0; j < count; ++j) {
             ExtraPerson extra;
             // Their own index range of the people split's side: never the sessions' subjects.
@@ -405,9 +406,22 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
             placement.height_m = meshes.height_m;
             placement.pose = PoseLabel(extra.pose);
             placement.yaw_deg = 360.0 * std::uniform_real_distribution<double>(0, 1)(extra_rng);
-            if (!FindFreeSpot(scene, placement.radius_m,
-                              scene.subject_area_radius_m + subject_radius, occupied, extra_rng(),
-                              &placement.x_m, &placement.y_m))
+            // The share beside someone is drawn only when asked for, so configs without it keep
+            // their draws. Beside: next to the subject (any frame's footprint) or a further person.
+            const bool beside = scene.extra_people_beside_share > 0 &&
+                                std::uniform_real_distribution<double>(0, 1)(extra_rng) <
+                                    scene.extra_people_beside_share;
+            std::vector<Placement> anchors;
+            if (beside) {
+              anchors = plan.frames;
+              anchors.insert(anchors.end(), occupied.begin(), occupied.end());
+            }
+            if (!(beside ? FindSpotBeside(scene, placement.radius_m, anchors,
+                                          scene.extra_people_beside_gap_max_m, extra_rng(),
+                                          &placement.x_m, &placement.y_m)
+                         : FindFreeSpot(scene, placement.radius_m,
+                                        scene.subject_area_radius_m + subject_radius, occupied,
+                                        extra_rng(), &placement.x_m, &placement.y_m)))
               break;  // the room is full
             occupied.push_back(placement);
             extra.frames.assign(plan.frames.size(), placement);
@@ -539,8 +553,8 @@ void MeasureSession(SessionPlan* plan, const SimulateOptions& options, const Ass
     // Each further person the same way: it is the subject, the rest (the subject included) clutter.
     for (size_t j = 0; j < plan->extra_people.size(); ++j) {
       const int first = extra_first[j];
-      const int end = j + 1 < extra_first.size() ? extra_first[j + 1]
-                                                 : static_cast<int>(scene.meshes.size());
+      const int end =
+          j + 1 < extra_first.size() ? extra_first[j + 1] : static_cast<int>(scene.meshes.size());
       std::vector<int> extra_props;
       if (!plan->extra_people[j].seat.mesh)
         for (int m = first + 1; m < end; ++m) extra_props.push_back(m);

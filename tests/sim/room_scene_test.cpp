@@ -49,7 +49,8 @@ TEST(Seats, TheSeatOfAChairIsItsTopBelowTheBack) {
   EXPECT_NEAR(seat.centre.x(), 0.0, 0.02);
   EXPECT_NEAR(seat.centre.y(), 0.0, 0.02);
   // A box as tall as a wardrobe has no seat below 0.7 m.
-  EXPECT_FALSE(MeasureSeat(MakeBox("box", {-0.3f, -0.3f, 0}, {0.3f, 0.3f, 1.8f}, {1, 1, 1}), &seat));
+  EXPECT_FALSE(
+      MeasureSeat(MakeBox("box", {-0.3f, -0.3f, 0}, {0.3f, 0.3f, 1.8f}, {1, 1, 1}), &seat));
 }
 
 TEST(Seats, ASeatedPersonSitsOnTheFurnitureInsteadOfAStool) {
@@ -60,7 +61,8 @@ TEST(Seats, ASeatedPersonSitsOnTheFurnitureInsteadOfAStool) {
   pose.seat_height_m = seat.height_m;
   const PersonMeshes person = ThePeople().Build(People::Subject("test", 4), pose, &seat);
   ASSERT_EQ(person.meshes.size(), 2u);
-  ASSERT_EQ(person.meshes[1].vertices.size(), seat.mesh->vertices.size());  // the chair, not a stool
+  ASSERT_EQ(person.meshes[1].vertices.size(),
+            seat.mesh->vertices.size());  // the chair, not a stool
   // The chair's seat in the person's frame, and the body's lowest point above it: the buttocks.
   Eigen::Vector3f low = person.meshes[1].vertices.front(), high = low;
   for (const auto& v : person.meshes[1].vertices) low = low.cwiseMin(v), high = high.cwiseMax(v);
@@ -90,11 +92,10 @@ TEST(Seats, FurnitureWithoutASeatIsRefusedNamingTheKey) {
 }
 
 TEST(SeveralPeople, FurtherPeopleAreLabelledApartAndMeasured) {
-  const SimulateOptions options =
-      TinyOptions({"dataset.human_captures=3", "dataset.object_captures=0",
-                   "dataset.frames_per_session=1", "scene.extra_people_min=2",
-                   "scene.extra_people_max=2", "scene.clutter_min=2", "scene.clutter_max=2",
-                   "scene.clutter_area_radius_m=2.2"});
+  const SimulateOptions options = TinyOptions(
+      {"dataset.human_captures=3", "dataset.object_captures=0", "dataset.frames_per_session=1",
+       "scene.extra_people_min=2", "scene.extra_people_max=2", "scene.clutter_min=2",
+       "scene.clutter_max=2", "scene.clutter_area_radius_m=2.2"});
   const auto assets = AssetSource::Generated();
   const auto plans = PlanSessions(options, *assets, 3, &ThePeople(), [&](SessionPlan* plan) {
     MeasureSession(plan, options, *assets, &ThePeople());
@@ -142,6 +143,39 @@ TEST(SeveralPeople, TheSubjectsDrawsDoNotDependOnTheFurtherPeople) {
     EXPECT_EQ(alone[i].frames[0].x_m, crowded[i].frames[0].x_m);
     EXPECT_EQ(alone[i].frames[0].yaw_deg, crowded[i].frames[0].yaw_deg);
   }
+}
+
+TEST(SeveralPeople, PeopleBesideSomeoneNearlyTouchAndOverlapNobody) {
+  // extra_people_beside_share = 1: every further person stands within the gap of a person placed
+  // before (the subject or an earlier further person), overlapping no one (a crowd that touches).
+  const double gap_max_m = 0.1;
+  const SimulateOptions options = TinyOptions(
+      {"dataset.human_captures=4", "dataset.object_captures=0", "dataset.frames_per_session=1",
+       "scene.extra_people_min=3", "scene.extra_people_max=3", "scene.clutter_min=0",
+       "scene.clutter_max=0", "scene.clutter_area_radius_m=2.2",
+       "scene.extra_people_beside_share=1", "scene.extra_people_beside_gap_max_m=0.1"});
+  const auto assets = AssetSource::Generated();
+  const auto plans = PlanSessions(options, *assets, 5, &ThePeople());
+  ASSERT_EQ(plans.size(), 4u);
+  int placed = 0;
+  for (const SessionPlan& plan : plans) {
+    std::vector<const Placement*> before = {&plan.frames[0]};
+    for (const ExtraPerson& extra : plan.extra_people) {
+      const Placement& self = extra.frames[0];
+      double nearest_gap = INFINITY;
+      for (const Placement* other : before) {
+        const double gap = std::hypot(self.x_m - other->x_m, self.y_m - other->y_m) -
+                           self.radius_m - other->radius_m;
+        EXPECT_GE(gap, -1e-6) << plan.name << ": " << self.asset_id << " overlaps someone";
+        nearest_gap = std::min(nearest_gap, gap);
+      }
+      EXPECT_LE(nearest_gap, gap_max_m + 1e-6) << plan.name << ": " << self.asset_id;
+      EXPECT_LE(std::hypot(self.x_m, self.y_m) + self.radius_m, 2.2 + 1e-6);
+      before.push_back(&self);
+      ++placed;
+    }
+  }
+  EXPECT_GE(placed, 8);  // a few may not fit, most do
 }
 
 }  // namespace
