@@ -1,13 +1,15 @@
 // cylhon describe --candidates FILE --out descriptors.h5: the cylindrical HON descriptor of every
 // candidate (paper §2.2, eq. 5-8), one row per (candidate, view, hypothesis) plus the true-front
-// rows of the humans (DESIGN §4.4). Shardable: shard K/N describes the candidates i it owns. Owns
-// [descriptor].
+// rows of the humans (DESIGN §4.4), and with [scan_negatives] per_human > 0 the off-centre
+// cylinders on people as object rows (descriptor/scan_negatives.h). Shardable: shard K/N describes
+// the candidates i it owns. Owns [descriptor] and [scan_negatives].
 #include <chrono>
 #include <cstdio>
 
 #include "cli/command.h"
 #include "core/log.h"
 #include "descriptor/describe.h"
+#include "descriptor/scan_negatives.h"
 #include "io/stores.h"
 
 namespace cylhon::cli {
@@ -17,6 +19,7 @@ int RunDescribe(const CommandContext& context) {
   const std::string candidates_path = RequiredArg(context, "candidates");
   const std::string out_path = RequiredArg(context, "out");
   const DescriptorOptions options = DescriptorOptionsBinding().Parse(context.config);
+  const ScanNegativeOptions negatives = ScanNegativesBinding().Parse(context.config);
   const std::string inputs_hash = InputsHash(context, {candidates_path});
   if (OutputUpToDate(context, out_path, inputs_hash)) return 0;
   const CandidateSet candidates = ReadCandidates(candidates_path);
@@ -28,6 +31,14 @@ int RunDescribe(const CommandContext& context) {
   const Shard shard = context.shard;
   DescriptorSet set = DescribeCandidates(
       candidates, options, [shard](size_t i) { return shard.Owns(i); }, &stats, candidates_path);
+  int64_t shifts = 0;
+  if (negatives.per_human > 0) {
+    const DescriptorSet shifted = DescribeScanNegatives(
+        candidates, options, negatives, [shard](size_t i) { return shard.Owns(i); }, &shifts);
+    set.Append(shifted);
+    spdlog::info("describe: [scan_negatives] {} off-centre cylinders on people -> {} object rows",
+                 shifts, shifted.rows());
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -71,7 +82,8 @@ const bool kRegistered =
                      {},
                      true,
                      RunDescribe}) &&
-    RegisterSection(DescriptorOptionsBinding().spec());
+    RegisterSection(DescriptorOptionsBinding().spec()) &&
+    RegisterSection(ScanNegativesBinding().spec());
 
 }  // namespace
 }  // namespace cylhon::cli

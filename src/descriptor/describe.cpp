@@ -8,18 +8,6 @@
 namespace cylhon {
 namespace {
 
-bool ViewSelected(DescribeViews views, int view) {
-  switch (views) {
-    case DescribeViews::kCpc:
-      return view < 0;
-    case DescribeViews::kSingle:
-      return view >= 0;
-    case DescribeViews::kAll:
-      return true;
-  }
-  return false;
-}
-
 void AddRow(const Candidate& candidate, size_t index, double hypothesis_deg, bool true_front,
             DescriptorSet* out) {
   out->label.push_back(static_cast<int8_t>(candidate.label));
@@ -33,6 +21,18 @@ void AddRow(const Candidate& candidate, size_t index, double hypothesis_deg, boo
 }
 
 }  // namespace
+
+bool DescribesView(DescribeViews views, int view) {
+  switch (views) {
+    case DescribeViews::kCpc:
+      return view < 0;
+    case DescribeViews::kSingle:
+      return view >= 0;
+    case DescribeViews::kAll:
+      return true;
+  }
+  return false;
+}
 
 std::string DescribeStats::Summary() const {
   char line[512];
@@ -70,7 +70,7 @@ DescriptorSet DescribeCandidates(const CandidateSet& set, const DescriptorOption
       ++s.skipped_shard;
       continue;
     }
-    if (!ViewSelected(options.views, candidate.view)) {
+    if (!DescribesView(options.views, candidate.view)) {
       ++s.skipped_view;
       continue;
     }

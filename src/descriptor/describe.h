@@ -36,6 +36,9 @@ struct DescribeStats {
   std::string Summary() const;  // one line
 };
 
+/// \brief Whether [descriptor] views = `views` describes a candidate of `view` (−1: CPC).
+bool DescribesView(DescribeViews views, int view);
+
 /// \brief Describes every candidate `owns(i)` accepts (all when empty). Throws cylhon::Error for a
 /// candidate whose normals do not match its points; `source` names the input in that message.
 DescriptorSet DescribeCandidates(const CandidateSet& set, const DescriptorOptions& options,
