@@ -25,11 +25,14 @@ std::string DetectMethodName(DetectMethod method) {
   return method == DetectMethod::kScan ? "scan" : "clusters";
 }
 
-std::vector<DetectionRow> DetectInRecording(
-    const std::string& recording_dir, const Calibration& calibration,
-    const std::string& calibration_name, const ReconstructOptions& reconstruct,
-    const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
-    const CylinderScorer& scorer, const Shard& shard, DetectStats* stats) {
+std::vector<DetectionRow> DetectInRecording(const std::string& recording_dir,
+                                            const Calibration& calibration,
+                                            const std::string& calibration_name,
+                                            const ReconstructOptions& reconstruct,
+                                            const DescriptorOptions& descriptor,
+                                            const ScanOptions& scan, DetectMethod method,
+                                            const CylinderScorer& scorer, const Shard& shard,
+                                            DetectStats* stats, const DetectedFrameSink& on_frame) {
   DetectStats local;
   std::vector<DetectionRow> rows;
   const CylHon describer(descriptor);
@@ -79,6 +82,7 @@ std::vector<DetectionRow> DetectInRecording(
           }
         }
         local.seconds_score += SecondsSince(start);
+        if (on_frame) on_frame({session, frame, *views, remaining, found});
         for (const Detection& detection : found)
           rows.push_back({session, frame, detection, method});
       });

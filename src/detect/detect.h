@@ -3,6 +3,7 @@
 // described at its centroid), scored by a model (a CylinderScorer, e.g. an SVM's Score).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,15 +40,27 @@ struct DetectStats {
   double seconds_score = 0;        // CPU time: describing and scoring
 };
 
+/// \brief One frame as DetectInRecording saw it (e.g. for a preview; valid during the call only).
+struct DetectedFrame {
+  const std::string& session;
+  int frame;
+  const std::vector<OrganizedView>& views;  // views[k]: Kinect k+1's, camera frame, full size
+  const OrientedCloud& remaining;           // world frame, after floor/wall removal
+  const std::vector<Detection>& detections;
+};
+using DetectedFrameSink = std::function<void(const DetectedFrame& frame)>;
+
 /// \brief The people in every frame of the recording the shard owns (frames numbered across
 /// sessions). Clusters: a candidate scoring at least scan.min_score is a detection at its centroid
 /// (candidates with fewer than descriptor.min_points points inside the cylinder are not scored).
+/// `on_frame`, when given, is called once per frame after its detections are found.
 /// Throws cylhon::Error as ForEachRecordingFrame does.
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
-    const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr);
+    const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
+    const DetectedFrameSink& on_frame = nullptr);
 
 /// \brief detections.csv: the header `session,frame,x_m,y_m,score,facing_deg,method` and one row
 /// per detection (fixed decimals, so the same detections give the same bytes).

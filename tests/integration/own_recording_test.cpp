@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "io/calibration_file.h"
@@ -185,6 +187,43 @@ TEST_F(OwnRecording, DetectFindsThePeopleWithTheScanAndTheClusters) {
          " --out " + clusters);
   ExpectEveryPersonFound(ReadDetections(clusters), "clusters", InImported, &false_positives);
   EXPECT_EQ(false_positives, 0);
+}
+
+// --preview: one whole PNG per drawn frame (Kinect tile 640 × 480 beside the 480 px top view), the
+// cap honoured and said, no temporary file left; the PCDs have no colour, so the depth is drawn.
+TEST_F(OwnRecording, PreviewDrawsTheFirstFramesAsPngs) {
+  const std::string preview = dir_->File("preview/sub");
+  const std::string log = Cylhon(
+      "detect --method clusters --recording " + recording_ + " --model " + model_ + " --out " +
+      dir_->File("detections_preview.csv") + " --preview " + preview + " --preview-frames 1");
+  EXPECT_NE(log.find("preview: 1 of 2 frames drawn"), std::string::npos) << log;
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(preview)) {
+    names.push_back(entry.path().filename().string());
+  }
+  ASSERT_EQ(names, std::vector<std::string>{"capture_f0000.png"});
+  const cv::Mat image = cv::imread(preview + "/capture_f0000.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 640 + 480);
+  EXPECT_EQ(image.rows, 480);
+  // Where the first detection's cylinder axis meets the floor, Kinect 1 shows the drawing (colour),
+  // not the grey of the depth.
+  const auto rows = ReadDetections(dir_->File("detections_preview.csv"));
+  ASSERT_FALSE(rows.empty());
+  const Calibration imported = ReadCalibration(recording_ + "/calibration_initial.yml");
+  const KinectCalibration& kinect = imported.kinects[0];
+  const Eigen::Vector2d foot = kinect.intrinsics.Project(
+      kinect.world_from_kinect.Inverse() * Eigen::Vector3d(rows[0].x_m, rows[0].y_m, 0.0));
+  ASSERT_TRUE(foot.x() >= 2 && foot.y() >= 2 && foot.x() < 638 && foot.y() < 478) << foot;
+  bool coloured = false;
+  for (int dv = -2; dv <= 2; ++dv) {
+    for (int du = -2; du <= 2; ++du) {
+      const cv::Vec3b pixel = image.at<cv::Vec3b>(cvRound(foot.y()) + dv, cvRound(foot.x()) + du);
+      coloured |= pixel[0] != pixel[1] || pixel[1] != pixel[2];
+    }
+  }
+  EXPECT_TRUE(coloured) << "no drawing at " << foot.transpose();
+  EXPECT_NE(Cylhon("detect --help").find("--preview-frames"), std::string::npos);
 }
 
 TEST_F(OwnRecording, NobodyThereGivesOnlyTheHeader) {
