@@ -21,6 +21,7 @@ constexpr int kCircleSamples = 48;   // polyline vertices per projected circle
 constexpr double kGreyNearM = 0.4;   // grey depth: this near is light ...
 constexpr double kGreyFarM = 6.0;    // ... this far is dark
 constexpr double kTopMarginM = 0.4;  // the top view's margin around what it shows
+constexpr int kTopBandPx = 44;       // the top view's caption band (two lines)
 
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kBlack(0, 0, 0);
@@ -151,35 +152,41 @@ cv::Mat TopView(const std::vector<Eigen::Vector3f>& points_in_world,
     include(Eigen::Vector2d(detection.x_m, detection.y_m), options.radius_m);
   }
   if (!std::isfinite(low.x())) low = high = Eigen::Vector2d::Zero();
+  // The plot sits below a band for the captions, at one scale in x and y, centred.
   const Eigen::Vector2d middle = 0.5 * (low + high);
-  const double span_m = std::max(1.0, (high - low).maxCoeff() + 2 * kTopMarginM);
-  const double px_per_m = size / span_m;
+  const Eigen::Vector2d extent_m =
+      (high - low + Eigen::Vector2d::Constant(2 * kTopMarginM)).cwiseMax(1.0);
+  const double plot_rows = size - kTopBandPx;
+  const double px_per_m = std::min(size / extent_m.x(), plot_rows / extent_m.y());
   const auto to_px = [&](double x_m, double y_m) {
     return cv::Point(cvRound(size / 2.0 + (x_m - middle.x()) * px_per_m),
-                     cvRound(size / 2.0 - (y_m - middle.y()) * px_per_m));
+                     cvRound(kTopBandPx + plot_rows / 2 - (y_m - middle.y()) * px_per_m));
   };
 
   cv::Mat top(size, size, CV_8UC3, cv::Scalar(30, 30, 30));
-  const double grid_m = span_m > 12 ? 2 : 1;
-  const double x0 = middle.x() - span_m / 2, y0 = middle.y() - span_m / 2;
-  for (double g = std::ceil(x0 / grid_m) * grid_m; g <= x0 + span_m; g += grid_m) {
+  const double shown_x_m = size / px_per_m, shown_y_m = plot_rows / px_per_m;
+  const double x0 = middle.x() - shown_x_m / 2, y0 = middle.y() - shown_y_m / 2;
+  const double grid_m = std::max(shown_x_m, shown_y_m) > 12 ? 2 : 1;
+  const cv::Scalar label_grey(150, 150, 150);
+  for (double g = std::ceil(x0 / grid_m) * grid_m; g <= x0 + shown_x_m; g += grid_m) {
     const cv::Scalar shade =
         std::abs(g) < 1e-9 ? cv::Scalar(110, 110, 110) : cv::Scalar(60, 60, 60);
-    cv::line(top, to_px(g, y0), to_px(g, y0 + span_m), shade, 1);
+    cv::line(top, to_px(g, y0), to_px(g, y0 + shown_y_m), shade, 1);
     Text(&top, std::to_string(static_cast<int>(std::lround(g))), to_px(g, y0) + cv::Point(3, -6),
-         cv::Scalar(150, 150, 150), 0.4);
+         label_grey, 0.4);
   }
-  for (double g = std::ceil(y0 / grid_m) * grid_m; g <= y0 + span_m; g += grid_m) {
+  for (double g = std::ceil(y0 / grid_m) * grid_m; g <= y0 + shown_y_m; g += grid_m) {
     const cv::Scalar shade =
         std::abs(g) < 1e-9 ? cv::Scalar(110, 110, 110) : cv::Scalar(60, 60, 60);
-    cv::line(top, to_px(x0, g), to_px(x0 + span_m, g), shade, 1);
+    cv::line(top, to_px(x0, g), to_px(x0 + shown_x_m, g), shade, 1);
     Text(&top, std::to_string(static_cast<int>(std::lround(g))), to_px(x0, g) + cv::Point(3, -4),
-         cv::Scalar(150, 150, 150), 0.4);
+         label_grey, 0.4);
   }
+  top.rowRange(0, kTopBandPx).setTo(cv::Scalar(0, 0, 0));
   for (const auto& point : points_in_world) {
     if (!point.allFinite()) continue;
     const cv::Point at = to_px(point.x(), point.y());
-    if (at.x >= 0 && at.y >= 0 && at.x < size && at.y < size) {
+    if (at.x >= 0 && at.y >= kTopBandPx && at.x < size && at.y < size) {
       top.at<cv::Vec3b>(at) = cv::Vec3b(170, 170, 170);
     }
   }
@@ -207,7 +214,9 @@ cv::Mat TopView(const std::vector<Eigen::Vector3f>& points_in_world,
                     colour, 2, cv::LINE_AA, 0, 0.25);
     Text(&top, ScoreText(detection.score), centre + cv::Point(-14, 4), colour, 0.4);
   }
-  Text(&top, "top view: x right, y up, " + std::to_string(static_cast<int>(grid_m)) + " m grid",
+  Text(&top,
+       "top view: x right, y up, " + std::to_string(static_cast<int>(grid_m)) +
+           " m grid, arrow = facing",
        cv::Point(6, 18), kWhite);
   return top;
 }
@@ -299,9 +308,14 @@ std::string RenderDetectionPreview(const std::vector<OrganizedView>& views,
     for (const Detection& detection : detections) {
       DrawCylinder(&tile, calibration.kinects[k], detection, options);
     }
+    // The label last, on black, so no drawing hides it.
     const bool colour = image != nullptr && !image->rgb.empty();
-    Text(&tile, "kinect" + std::to_string(k + 1) + (colour ? " RGB" : " depth (no RGB)"),
-         cv::Point(6, 18), kWhite);
+    const std::string label =
+        "kinect" + std::to_string(k + 1) + (colour ? " RGB" : " depth (no RGB)");
+    int baseline = 0;
+    const cv::Size text = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+    cv::rectangle(tile, cv::Rect(0, 0, text.width + 12, 26), kBlack, cv::FILLED);
+    Text(&tile, label, cv::Point(6, 18), kWhite);
     tiles.push_back(tile);
   }
   cv::Mat top = TopView(points_in_world, detections, calibration, options);
