@@ -52,6 +52,13 @@ int RunDetect(const CommandContext& context) {
   const std::string recording = RequiredArg(context, "recording");
   const std::string out_path = RequiredArg(context, "out");
   const DetectMethod method = ParseDetectMethod(context.args["method"].as<std::string>());
+  const std::string preview_dir =
+      context.args.count("preview") ? context.args["preview"].as<std::string>() : "";
+  const int preview_frames = context.args["preview-frames"].as<int>();
+  if (preview_frames < 0) {
+    throw UsageError("cylhon detect: --preview-frames " + std::to_string(preview_frames) +
+                     " must be at least 0");
+  }
   const ReconstructOptions reconstruct = ReconstructOptionsBinding().Parse(context.config);
   const DescriptorOptions descriptor = DescriptorOptionsBinding().Parse(context.config);
   const ScanOptions scan = ScanOptionsBinding().Parse(context.config);
@@ -81,13 +88,6 @@ int RunDetect(const CommandContext& context) {
                model_path, DetectMethodName(method));
 
   // --preview: the first preview_frames frames drawn, each written whole or not at all.
-  const std::string preview_dir =
-      context.args.count("preview") ? context.args["preview"].as<std::string>() : "";
-  const int preview_frames = context.args["preview-frames"].as<int>();
-  if (preview_frames < 0) {
-    throw UsageError("cylhon detect: --preview-frames " + std::to_string(preview_frames) +
-                     " must be at least 0");
-  }
   PreviewOptions preview;
   preview.radius_m = descriptor.radius_m;
   preview.height_m = descriptor.height_m;

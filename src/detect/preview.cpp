@@ -67,8 +67,8 @@ void DrawWorldSegment(cv::Mat* image, const KinectCalibration& kinect,
 }
 
 // The detection's cylinder in one Kinect's image: both circles, the two silhouette lines (the
-// verticals through the circle's tangent points seen from the camera), a facing line on the floor
-// and the score above the top.
+// verticals through the circle's tangent points seen from the camera) and a facing line on the
+// floor.
 void DrawCylinder(cv::Mat* image, const KinectCalibration& kinect, const Detection& detection,
                   const PreviewOptions& options) {
   const Rigid3 kinect_from_world = kinect.world_from_kinect.Inverse();
@@ -99,13 +99,20 @@ void DrawCylinder(cv::Mat* image, const KinectCalibration& kinect, const Detecti
   const double facing_rad = detection.facing_deg * M_PI / 180.0;
   const Eigen::Vector3d foot(centre.x(), centre.y(), 0);
   DrawWorldSegment(image, kinect, kinect_from_world, foot, on_circle(facing_rad, 0), colour, 2);
+}
+
+// The detection's score above its cylinder's top (kept inside the image).
+void DrawScore(cv::Mat* image, const KinectCalibration& kinect, const Detection& detection,
+               const PreviewOptions& options) {
   const Eigen::Vector3d top_in_kinect =
-      kinect_from_world * Eigen::Vector3d(centre.x(), centre.y(), height);
+      kinect.world_from_kinect.Inverse() *
+      Eigen::Vector3d(detection.x_m, detection.y_m, options.height_m);
   if (top_in_kinect.z() > kNearM) {
     const cv::Point at = ToPixel(kinect.intrinsics.Project(top_in_kinect));
     const cv::Point clamped(std::clamp(at.x - 16, 2, image->cols - 40),
                             std::clamp(at.y - 6, 14, image->rows - 4));
-    Text(image, ScoreText(detection.score), clamped, colour);
+    Text(image, ScoreText(detection.score), clamped,
+         ScoreColour(detection.score, options.min_score));
   }
 }
 
@@ -212,7 +219,10 @@ cv::Mat TopView(const std::vector<Eigen::Vector3f>& points_in_world,
                     to_px(detection.x_m + arrow_m * std::cos(facing_rad),
                           detection.y_m + arrow_m * std::sin(facing_rad)),
                     colour, 2, cv::LINE_AA, 0, 0.25);
-    Text(&top, ScoreText(detection.score), centre + cv::Point(-14, 4), colour, 0.4);
+  }
+  for (const Detection& detection : detections) {  // the scores over every circle and arrow
+    Text(&top, ScoreText(detection.score), to_px(detection.x_m, detection.y_m) + cv::Point(-14, 4),
+         ScoreColour(detection.score, options.min_score), 0.4);
   }
   Text(&top,
        "top view: x right, y up, " + std::to_string(static_cast<int>(grid_m)) +
@@ -305,8 +315,21 @@ std::string RenderDetectionPreview(const std::vector<OrganizedView>& views,
                   std::to_string(views[k].height));
     }
     cv::Mat tile = KinectTile(views[k], image);
-    for (const Detection& detection : detections) {
+    // Farthest first, so a nearer person's cylinder is drawn over the ones behind it.
+    std::vector<Detection> far_to_near = detections;
+    const Eigen::Vector2d camera_xy =
+        calibration.kinects[k].world_from_kinect.translation.head<2>();
+    const auto distance = [&](const Detection& d) {
+      return (Eigen::Vector2d(d.x_m, d.y_m) - camera_xy).norm();
+    };
+    std::stable_sort(
+        far_to_near.begin(), far_to_near.end(),
+        [&](const Detection& a, const Detection& b) { return distance(a) > distance(b); });
+    for (const Detection& detection : far_to_near) {
       DrawCylinder(&tile, calibration.kinects[k], detection, options);
+    }
+    for (const Detection& detection : far_to_near) {  // the scores over every outline
+      DrawScore(&tile, calibration.kinects[k], detection, options);
     }
     // The label last, on black, so no drawing hides it.
     const bool colour = image != nullptr && !image->rgb.empty();
