@@ -64,6 +64,38 @@ struct SvmModel::Impl {
   std::vector<double> weight;
   svm_model* model = nullptr;
   int human_index = 0;  // index of label 1 in model->label (libsvm orders labels as first seen)
+  // A linear kernel's support vectors collapse to one weight vector: decision = w·x − rho, one
+  // dot product per row instead of one per support vector.
+  std::vector<double> linear_w;  // empty: not a linear model
+
+  void CollapseLinear() {
+    linear_w.clear();
+    if (model->param.kernel_type != LINEAR) return;
+    int dimension = 0;
+    for (int sv = 0; sv < model->l; ++sv)
+      for (const svm_node* node = model->SV[sv]; node->index != -1; ++node)
+        dimension = std::max(dimension, node->index);
+    linear_w.assign(static_cast<size_t>(dimension) + 1, 0.0);  // 1-based like libsvm's indices
+    for (int sv = 0; sv < model->l; ++sv)
+      for (const svm_node* node = model->SV[sv]; node->index != -1; ++node)
+        linear_w[static_cast<size_t>(node->index)] += model->sv_coef[0][sv] * node->value;
+  }
+  // libsvm's decision value (positive for its first label) of a row.
+  double FirstLabelDecision(const float* row, int dimension) const {
+    if (!linear_w.empty()) {
+      double sum = 0.0;
+      const int end = std::min<int>(dimension, static_cast<int>(linear_w.size()) - 1);
+      for (int d = 0; d < end; ++d)
+        if (row[d] != 0.0f) sum += linear_w[static_cast<size_t>(d) + 1] * LibsvmValue(row[d]);
+      return sum - model->rho[0];
+    }
+    thread_local std::vector<svm_node> nodes;
+    nodes.clear();
+    AppendNodes(row, dimension, &nodes);
+    double decision = 0.0;
+    svm_predict_values(model, nodes.data(), &decision);
+    return decision;
+  }
 
   ~Impl() {
     if (model != nullptr) svm_free_and_destroy_model(&model);
@@ -147,6 +179,7 @@ SvmModel SvmModel::Train(const DescriptorSet& set, const std::vector<size_t>& ro
   std::srand(static_cast<unsigned>(seed ^ (seed >> 32)));
   impl->model = svm_train(&problem, &parameter);
   impl->FindHumanIndex("trained model");
+  impl->CollapseLinear();
   SvmModel model;
   model.impl_ = std::move(impl);
   return model;
@@ -160,8 +193,7 @@ class DecompressedModelFile {
  public:
   explicit DecompressedModelFile(const std::string& xz_path) {
     const std::string bytes = ReadXzFile(xz_path, size_t{1} << 31);
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "cylhon-model-XXXXXX").string();
+    std::string pattern = (std::filesystem::temp_directory_path() / "cylhon-model-XXXXXX").string();
     const int fd = mkstemp(pattern.data());
     if (fd < 0) {
       throw Error(xz_path + ": cannot decompress: cannot create a temporary file in " +
@@ -213,6 +245,7 @@ SvmModel SvmModel::Load(const std::string& path) {
   impl->model = svm_load_model(libsvm_path.c_str());
   if (impl->model == nullptr) throw Error(path + ": not a libsvm model file");
   impl->FindHumanIndex(path);
+  impl->CollapseLinear();
   SvmModel model;
   model.impl_ = std::move(impl);
   return model;
@@ -251,16 +284,38 @@ int SvmModel::max_feature_index() const {
 
 double SvmModel::DecisionValue(const float* row, int dimension) const {
   CYLHON_CHECK(impl_ != nullptr);
+  const double decision = impl_->FirstLabelDecision(row, dimension);
+  // libsvm's decision value is positive for its first label.
+  return impl_->human_index == 0 ? decision : -decision;
+}
+
+double SvmModel::LibsvmDecisionValue(const float* row, int dimension) const {
+  CYLHON_CHECK(impl_ != nullptr);
   thread_local std::vector<svm_node> nodes;
   nodes.clear();
   AppendNodes(row, dimension, &nodes);
   double decision = 0.0;
   svm_predict_values(impl_->model, nodes.data(), &decision);
-  // libsvm's decision value is positive for its first label.
   return impl_->human_index == 0 ? decision : -decision;
 }
 
 double SvmModel::HumanProbability(const float* row, int dimension) const {
+  CYLHON_CHECK(impl_ != nullptr);
+  CYLHON_CHECK(has_probability());
+  if (!impl_->linear_w.empty()) {
+    // libsvm's two-class probability: Platt's sigmoid of the decision value (sigmoid_predict),
+    // clamped to [1e-7, 1 − 1e-7]; with two classes the pairwise coupling returns it unchanged.
+    const double f_ab =
+        impl_->FirstLabelDecision(row, dimension) * impl_->model->probA[0] + impl_->model->probB[0];
+    double first =
+        f_ab >= 0 ? std::exp(-f_ab) / (1.0 + std::exp(-f_ab)) : 1.0 / (1.0 + std::exp(f_ab));
+    first = std::min(std::max(first, 1e-7), 1 - 1e-7);
+    return impl_->human_index == 0 ? first : 1.0 - first;
+  }
+  return LibsvmHumanProbability(row, dimension);
+}
+
+double SvmModel::LibsvmHumanProbability(const float* row, int dimension) const {
   CYLHON_CHECK(impl_ != nullptr);
   CYLHON_CHECK(has_probability());
   thread_local std::vector<svm_node> nodes;

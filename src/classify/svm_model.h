@@ -44,8 +44,8 @@ class SvmModel {
   static SvmModel Train(const DescriptorSet& set, const std::vector<size_t>& rows,
                         const SvmTrainParams& params, uint64_t seed);
   /// \brief Reads a libsvm model file, or an xz-compressed one when `path` ends in ".xz" (as the
-  /// shipped models/ are); throws cylhon::Error naming `path` when it is not one, or not a two-class
-  /// model with labels 0 and 1.
+  /// shipped models/ are); throws cylhon::Error naming `path` when it is not one, or not a
+  /// two-class model with labels 0 and 1.
   static SvmModel Load(const std::string& path);
   /// \brief Writes the model in libsvm's format to `path` atomically (temporary name, then rename).
   void Save(const std::string& path) const;
@@ -56,10 +56,16 @@ class SvmModel {
   /// \brief The largest 1-based feature index any support vector uses (0 without support vectors):
   /// descriptors of a smaller dimension cannot be what the model was trained on.
   int max_feature_index() const;
-  /// \brief The decision value of one descriptor row; > 0 means human.
+  /// \brief The decision value of one descriptor row; > 0 means human. A linear model computes it
+  /// as one dot product with its support vectors collapsed into a weight vector (the same value as
+  /// libsvm's to rounding: LibsvmDecisionValue).
   double DecisionValue(const float* row, int dimension) const;
+  /// \brief libsvm's own evaluation (svm_predict_values), the reference of the linear fast path.
+  double LibsvmDecisionValue(const float* row, int dimension) const;
   /// \brief P(human) of one descriptor row (libsvm -b 1); needs has_probability().
   double HumanProbability(const float* row, int dimension) const;
+  /// \brief libsvm's own svm_predict_probability, the reference of the linear fast path.
+  double LibsvmHumanProbability(const float* row, int dimension) const;
   /// \brief P(human) when the model has a probability model, else the decision value mapped through
   /// a logistic (so 0.5 is still the decision boundary).
   double Score(const float* row, int dimension) const;

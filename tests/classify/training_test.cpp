@@ -183,7 +183,8 @@ TEST(GridTies, ATieGoesToTheSmallestCThenTheSmallestGamma) {
   double smallest_c = INFINITY, smallest_gamma = INFINITY;
   for (size_t i : tied) smallest_c = std::min(smallest_c, result.points[i].c);
   for (size_t i : tied)
-    if (result.points[i].c == smallest_c) smallest_gamma = std::min(smallest_gamma, result.points[i].gamma);
+    if (result.points[i].c == smallest_c)
+      smallest_gamma = std::min(smallest_gamma, result.points[i].gamma);
   EXPECT_EQ(result.c, smallest_c);
   EXPECT_EQ(result.gamma, smallest_gamma);
   if (tied.size() == result.points.size()) {  // all tie: the corner of the grid
@@ -232,6 +233,32 @@ TEST(SvmModel, SaveLoadRoundTripGivesIdenticalProbabilities) {
   }
   // Only the model is left in the folder (the temporary name was renamed).
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), {}), 1);
+  std::filesystem::remove_all(folder);
+}
+
+TEST(SvmModel, ALinearModelScoresAsLibsvmWithOneDotProduct) {
+  // The linear fast path (support vectors collapsed into one weight vector) against libsvm's own
+  // evaluation, trained and reloaded.
+  const DescriptorSet train = MakeProblem(6, 4, 4, "");
+  SvmOptions options;
+  options.kernel = SvmKernel::kLinear;
+  options.grid_search = false;
+  options.c = 4.0;
+  const SvmModel trained = TrainClassifier(train, options, 3);
+  const std::string folder = TempFolder("svm_linear");
+  trained.Save(folder + "/model.svm");
+  const SvmModel loaded = SvmModel::Load(folder + "/model.svm");
+  const DescriptorSet test = MakeProblem(7, 3, 3, "");
+  for (const SvmModel* model : {&trained, &loaded}) {
+    ASSERT_TRUE(model->has_probability());
+    for (size_t row = 0; row < test.rows(); ++row) {
+      const double reference = model->LibsvmDecisionValue(test.Row(row), test.dimension);
+      EXPECT_NEAR(model->DecisionValue(test.Row(row), test.dimension), reference,
+                  1e-9 * (1 + std::abs(reference)));
+      EXPECT_NEAR(model->HumanProbability(test.Row(row), test.dimension),
+                  model->LibsvmHumanProbability(test.Row(row), test.dimension), 1e-9);
+    }
+  }
   std::filesystem::remove_all(folder);
 }
 
