@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job (`make reproduce`): from nothing to results/. Each stage is skipped when its output is
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
-#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR]
+#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--models-only]
+# --models-only: only the shipped detectors (models/), from the train candidates already in WORK.
 # JOBS > 1 runs the shards of each batch stage in parallel on this machine (simulate into one folder;
 # reconstruct into candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`), waiting for every shard
 # and stopping when one failed.
@@ -11,12 +12,14 @@ BUILD=build
 JOBS=1
 WORK=${CYLHON_WORK:-cache/work}
 MODELS=models
+MODELS_ONLY=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) BUILD=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
     --work) WORK=$2; shift 2 ;;
     --models) MODELS=$2; shift 2 ;;
+    --models-only) MODELS_ONLY=1; shift ;;
     *) echo "reproduce.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -68,6 +71,7 @@ for stage in simulate calibrate reconstruct describe train evaluate experiment; 
 done
 
 for dataset in "${DATASETS[@]}"; do
+  [[ $MODELS_ONLY -eq 0 ]] || break
   recording=$WORK/recordings/$dataset
   if [[ -f $recording.incomplete || ( $JOBS -gt 1 && ! -f $recording/recording.ini ) ]]; then
     log "simulate $dataset ($((JOBS > 1 ? JOBS : 2)) shards)"
@@ -127,13 +131,24 @@ ship_models() {
     return 0
   fi
   mkdir -p "$staging" "$MODELS"
+  # Both trainings are single-threaded libsvm runs: with JOBS > 1 they run side by side.
+  local pids=()
   for kind in cpc spc; do
     views=$([[ $kind == cpc ]] && echo cpc || echo single)
     log "models: describe + train $kind (descriptor.views = $views)"
     "$CYLHON" describe --quiet --config configs/models.ini --set "descriptor.views=$views" \
       --candidates "$candidates" --out "$staging/$kind.descriptors.h5"
-    "$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views" \
-      --descriptors "$staging/$kind.descriptors.h5" --out "$staging/$kind.svm" >"$staging/$kind.train.txt"
+    if [[ $JOBS -gt 1 ]]; then
+      "$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views" \
+        --descriptors "$staging/$kind.descriptors.h5" --out "$staging/$kind.svm" >"$staging/$kind.train.txt" &
+      pids+=($!)
+    else
+      "$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views" \
+        --descriptors "$staging/$kind.descriptors.h5" --out "$staging/$kind.svm" >"$staging/$kind.train.txt"
+    fi
+  done
+  [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
+  for kind in cpc spc; do
     xz -9 --threads=1 --stdout "$staging/$kind.svm" >"$staging/$kind.svm.xz"
     size=$(stat -c %s "$staging/$kind.svm.xz")
     if [[ $size -ge $((8 * 1024 * 1024)) ]]; then
@@ -166,6 +181,7 @@ ship_models() {
 }
 ship_models
 # ---- end of the shipped detectors ----
+if [[ $MODELS_ONLY -eq 1 ]]; then log "done: $MODELS (--models-only)"; exit 0; fi
 
 log "experiments"
 "$CYLHON" experiment all --threads "$NPROC" --config configs/experiments/all.ini --set "experiment.work_dir=$WORK" \
