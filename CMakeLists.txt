@@ -160,7 +160,7 @@ if(TARGET cylhon_baselines)
   target_link_libraries(cylhon_baselines PRIVATE cylhon_deps_pcl ${OpenCV_LIBS})
 endif()
 if(TARGET cylhon_detect)
-  target_link_libraries(cylhon_detect PUBLIC cylhon_cpc cylhon_descriptor)
+  target_link_libraries(cylhon_detect PUBLIC cylhon_cpc cylhon_descriptor cylhon_baselines)
 endif()
 
 # experiments/ is one more library: one file per paper table/figure.

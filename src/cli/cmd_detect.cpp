@@ -1,7 +1,8 @@
-// cylhon detect --recording DIR [--model M] --out detections.csv [--method scan|clusters]: where the
+// cylhon detect --recording DIR [--model M] --out detections.csv [--method M]: where the
 // people are in every frame of a recording, labels.csv or not (detect/detect.h). Without --model,
 // the shipped model for the recording's Kinect count (detect/default_models.h). Refuses a model
 // whose layout file (model.svm.descriptors) differs from the [descriptor] options. Owns [scan].
+// --method pcl-people reads no model (PCL's own SVM).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -59,19 +60,23 @@ int RunDetect(const CommandContext& context) {
   } else {
     calibration_path = recording + "/calibration_initial.yml";
   }
-  // Without --model: the shipped one for this many Kinects (a single view and a complete cloud
-  // look different enough that a model of one kind misses people in the other).
-  const int kinect_count = ReadRecordingInfo(recording).kinect_count;
-  const std::string model_path = context.args.count("model")
-                                     ? context.args["model"].as<std::string>()
-                                     : FindDefaultModel(kinect_count);
-  if (!context.args.count("model")) {
-    spdlog::info("detect: {} Kinect(s): the shipped {} model {}", kinect_count,
-                 DefaultModelKindName(DefaultModelFor(kinect_count)), model_path);
-  }
-  const SvmModel model = SvmModel::Load(model_path);
-  CheckModelLayout(model, model_path, descriptor);
   const Calibration calibration = ReadCalibration(calibration_path);
+  // Without --model: the shipped one for this many Kinects (a single view and a complete cloud
+  // look different enough that a model of one kind misses people in the other). pcl-people uses
+  // PCL's own SVM: no model is read.
+  SvmModel model;
+  std::string model_path = "none (PCL's people SVM)";
+  if (DetectMethodNeedsModel(method)) {
+    const int kinect_count = ReadRecordingInfo(recording).kinect_count;
+    model_path = context.args.count("model") ? context.args["model"].as<std::string>()
+                                             : FindDefaultModel(kinect_count);
+    if (!context.args.count("model")) {
+      spdlog::info("detect: {} Kinect(s): the shipped {} model {}", kinect_count,
+                   DefaultModelKindName(DefaultModelFor(kinect_count)), model_path);
+    }
+    model = SvmModel::Load(model_path);
+    CheckModelLayout(model, model_path, descriptor);
+  }
   spdlog::info("detect: {} with calibration {}, model {}, method {}", recording, calibration_path,
                model_path, DetectMethodName(method));
 
@@ -86,8 +91,12 @@ int RunDetect(const CommandContext& context) {
       "%zu detections in %d frames (%s; %s %zu; CPU: reconstruction %.2f s, describe + "
       "score %.2f s) -> %s\n",
       rows.size(), stats.frames, DetectMethodName(method).c_str(),
-      method == DetectMethod::kScan ? "grid cells scored" : "candidates scored",
-      method == DetectMethod::kScan ? stats.scored_cells : stats.candidates,
+      method == DetectMethod::kScan       ? "grid cells scored"
+      : method == DetectMethod::kClusters ? "candidates scored"
+                                          : "PCL person clusters",
+      method == DetectMethod::kScan       ? stats.scored_cells
+      : method == DetectMethod::kClusters ? stats.candidates
+                                          : stats.pcl_clusters,
       stats.seconds_reconstruct, stats.seconds_score, out_path.c_str());
   return 0;
 }
@@ -97,7 +106,7 @@ const bool kRegistered =
         {"detect",
          "where the people are in every frame of a recording (detections.csv)",
          "cylhon detect --recording DIR [--model M] --out detections.csv "
-         "[--method scan|clusters] [--calibration FILE]\n\n"
+         "[--method scan|clusters|pcl-people] [--calibration FILE]\n\n"
          "Without --model, the model shipped in models/ ($CYLHON_MODELS_DIR when set, else the "
          "source\ntree's models/; written by make reproduce) for the recording's Kinect count: "
          "1 Kinect ->\nspc.svm.xz (trained on single views), 2 or more -> cpc.svm.xz (trained on "
@@ -109,7 +118,9 @@ const bool kRegistered =
          "needed. scan: the cylinder at every\n[scan] grid_step_m cell of the floor, "
          "non-maximum suppression within nms_radius_m; clusters:\none cylinder per "
          "Euclidean cluster of the reconstruction. A detection scores at least\n"
-         "scan.min_score. The model's layout file must match [descriptor].",
+         "scan.min_score. The model's layout file must match [descriptor]. pcl-people: PCL's\n"
+         "people detector on each Kinect (no model), the Kinects merged within nms_radius_m,\n"
+         "confidence >= scan.pcl_min_confidence, facing_deg nan.",
          [](po::options_description& options) {
            options.add_options()("recording", po::value<std::string>(),
                                  "the recording folder (cylhon import or simulate)")(
@@ -119,7 +130,8 @@ const bool kRegistered =
                "for more)")(
                "out", po::value<std::string>(), "detections.csv to write")(
                "method", po::value<std::string>()->default_value("scan"),
-               "scan (dense cylinder scan + NMS) or clusters (one cylinder per cluster)")(
+               "scan (dense cylinder scan + NMS), clusters (one cylinder per cluster) or "
+               "pcl-people (PCL's people detector, no model)")(
                "calibration", po::value<std::string>(),
                "calibration file (default: DIR/calibration.yml if it exists, else "
                "DIR/calibration_initial.yml)");

@@ -18,18 +18,36 @@ double SecondsSince(std::clock_t start) {
 DetectMethod ParseDetectMethod(const std::string& name) {
   if (name == "scan") return DetectMethod::kScan;
   if (name == "clusters") return DetectMethod::kClusters;
-  throw UsageError("cylhon detect: --method '" + name + "' is not one of scan, clusters");
+  if (name == "pcl-people") return DetectMethod::kPclPeople;
+  throw UsageError("cylhon detect: --method '" + name +
+                   "' is not one of scan, clusters, pcl-people");
 }
 
 std::string DetectMethodName(DetectMethod method) {
-  return method == DetectMethod::kScan ? "scan" : "clusters";
+  switch (method) {
+    case DetectMethod::kScan:
+      return "scan";
+    case DetectMethod::kClusters:
+      return "clusters";
+    case DetectMethod::kPclPeople:
+      return "pcl-people";
+  }
+  return "?";
 }
+
+bool DetectMethodNeedsModel(DetectMethod method) { return method != DetectMethod::kPclPeople; }
 
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
     const CylinderScorer& scorer, const Shard& shard, DetectStats* stats) {
+  if (method == DetectMethod::kPclPeople) {
+    return MergeKinects(DetectPclPeopleEachKinect(recording_dir, calibration, calibration_name,
+                                                  scan.pcl_min_confidence, shard, stats),
+                        scan.nms_radius_m);
+  }
+  CYLHON_CHECK(scorer);
   DetectStats local;
   std::vector<DetectionRow> rows;
   const CylHon describer(descriptor);

@@ -40,6 +40,9 @@ const OptionsBinding<ScanOptions>& ScanOptionsBinding() {
         .Real("nms_radius_m", &O::nms_radius_m, 0.0, 10.0,
               "non-maximum suppression: a detection suppresses weaker cells within this floor "
               "distance (m)")
+        .Real("pcl_min_confidence", &O::pcl_min_confidence, -1e9, 1e9,
+              "--method pcl-people: a PCL person cluster whose HOG + SVM confidence is lower is "
+              "no detection (PCL's unit test: -1.5; table2 chose -1.52 on train)")
         .Check([](const O& options) { return options.Check(); });
     return b;
   }();

@@ -26,6 +26,7 @@ struct ScanOptions {
   int min_points = 100;        // a cell whose cylinder holds fewer valid points is not scored
   double min_score = 0.5;      // a cell scoring lower is no detection (P(human) or its logistic)
   double nms_radius_m = 0.4;   // a detection suppresses weaker cells within this floor distance
+  double pcl_min_confidence = -1.5;  // --method pcl-people: PCL's HOG + SVM confidence kept
   /// \brief Cross-field validation: "" when fine, else what is wrong naming the key(s).
   std::string Check() const;
 };
