@@ -22,7 +22,20 @@ const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding() {
         .Text("height_values", &O::height_values, "cylinder height sweep, m (table1)")
         .Text("orientation_hypotheses", &O::orientation_hypotheses, "numbers of hypotheses (orientation)")
         .Text("roc_split", &O::roc_split, "test split shown in the ROC figures")
-        .Flag("plot", &O::plot, "draw roc.png with scripts/plot_roc.py (Debian python3-matplotlib)");
+        .Flag("plot", &O::plot, "draw roc.png with scripts/plot_roc.py (Debian python3-matplotlib)")
+        .Text("detection_datasets", &O::detection_datasets,
+              "detection: comma list of recordings <work_dir>/recordings/<name>")
+        .Text("detection_methods", &O::detection_methods,
+              "detection: comma list of scan, clusters, pcl-people-sc, pcl-people-cc")
+        .Text("detection_models_dir", &O::detection_models_dir,
+              "detection: folder with cpc.svm(.xz) and spc.svm(.xz) (empty: the shipped models/)")
+        .Real("detection_match_radius_m", &O::detection_match_radius_m, 0.01, 5.0,
+              "detection: a detection matches a person within this floor distance (m, Hungarian)")
+        .Real("detection_min_score", &O::detection_min_score, 0.0, 1.0,
+              "detection: scan/clusters keep detections down to this score for the PR curves "
+              "([eval] threshold decides P/R/F/MODA)")
+        .Real("detection_pcl_threshold", &O::detection_pcl_threshold, -1e9, 1e9,
+              "detection: PCL people's decision threshold (table2's max-F1 choice on train)");
     return b;
   }();
   return *binding;
@@ -36,6 +49,8 @@ const std::vector<ExperimentEntry>& Experiments() {
       {"fig11", "CPC vs Max-SPC vs SPC (Fig. 11, §3.2)", RunFig11},
       {"table2", "complex scenes: ours vs HOG, PCL people, ESF, VFH (Table 2, §3.3)", RunTable2},
       {"orientation", "frontal direction from 4, 8, 16 hypotheses (§3.4)", RunOrientation},
+      {"detection", "people in whole recordings: scan, clusters, PCL people SC/CC (issue 17)",
+       RunDetection},
   };
   return entries;
 }

@@ -27,6 +27,14 @@ struct ExperimentOptions {
   std::string orientation_hypotheses = "4,8,16";  // orientation: numbers of hypotheses tried
   std::string roc_split = "test_hard";        // the split the ROC figures show (fig9, fig10, fig11)
   bool plot = true;                           // draw roc.png with scripts/plot_roc.py (matplotlib)
+  // detection: people found in whole recordings (<work_dir>/recordings/<dataset>), issue 17
+  std::string detection_datasets = "crowd,scenes";  // comma list of recordings
+  std::string detection_methods = "scan,clusters,pcl-people-sc,pcl-people-cc";  // what is compared
+  std::string detection_models_dir;    // folder with cpc.svm(.xz) / spc.svm(.xz); "": the shipped
+  double detection_match_radius_m = 0.3;   // a detection matches a person within this floor distance
+  double detection_min_score = 0.05;   // scan/clusters keep detections down to this (PR curves);
+                                       // [eval] threshold decides for P/R/F/MODA
+  double detection_pcl_threshold = -1.52;  // PCL people's decision threshold (table2's, on train)
 };
 const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding();
 
@@ -59,5 +67,6 @@ void RunFig10(const ExperimentContext& context);
 void RunFig11(const ExperimentContext& context);
 void RunTable2(const ExperimentContext& context);
 void RunOrientation(const ExperimentContext& context);
+void RunDetection(const ExperimentContext& context);
 
 }  // namespace cylhon

@@ -289,16 +289,8 @@ std::string MetricsMarkdown(const std::vector<MetricsRow>& rows) {
   return text;
 }
 
-void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
-                  const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
-                  const std::string& table_markdown, const std::string& roc_title) {
-  if (!context.shard.IsWhole()) {
-    spdlog::info("{} shard {}: its sweep points are in the caches; run without --shard to write {}",
-                 context.name, context.shard.ToString(), context.out_dir);
-    return;
-  }
+void WriteProvenance(const ExperimentContext& context, const ExperimentSetup& setup) {
   const std::string dir = context.out_dir;
-  WriteMetricsCsv(dir + "/metrics.csv", rows);
   std::string run_ini = "# what produced these results: cylhon experiment " + context.name + "\n" +
                         "# effective options\n[run]\nseed = " + std::to_string(context.run.seed) +
                         "\n[experiment]\n" + ExperimentOptionsBinding().Format(setup.experiment) +
@@ -310,6 +302,19 @@ void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup
   for (std::string line; std::getline(given, line);) run_ini += "#   " + line + "\n";
   WriteTextFileAtomically(dir + "/run.ini", run_ini);
   WriteTextFileAtomically(dir + "/commit.txt", std::string("cylhon ") + Version() + " commit " + GitCommit() + "\n");
+}
+
+void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
+                  const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
+                  const std::string& table_markdown, const std::string& roc_title) {
+  if (!context.shard.IsWhole()) {
+    spdlog::info("{} shard {}: its sweep points are in the caches; run without --shard to write {}",
+                 context.name, context.shard.ToString(), context.out_dir);
+    return;
+  }
+  const std::string dir = context.out_dir;
+  WriteMetricsCsv(dir + "/metrics.csv", rows);
+  WriteProvenance(context, setup);
   WriteTextFileAtomically(dir + "/table.md", table_markdown);
   if (curves.empty()) return;
   WriteRocCsv(dir + "/roc.csv", curves);

@@ -98,7 +98,11 @@ class SweepShard {
   size_t next_ = 0;
 };
 
-/// \brief Writes metrics.csv, roc.csv (when curves are given), table.md, run.ini, commit.txt and,
+/// \brief Writes run.ini (the effective [run], [experiment], [descriptor], [svm], [eval] options and
+/// the config as given) and commit.txt into context.out_dir: what every experiment's results carry.
+void WriteProvenance(const ExperimentContext& context, const ExperimentSetup& setup);
+
+/// \brief Writes metrics.csv, roc.csv (when curves are given), table.md, WriteProvenance's files and,
 /// when plotting is on and curves exist, roc.png (scripts/plot_roc.py) into context.out_dir. A shard
 /// run (--shard K/N with N > 1) writes nothing: it has filled the caches for its sweep points.
 void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup,
