@@ -241,19 +241,27 @@ std::string Verdicts(const std::vector<MethodResult>& results, const std::string
     const double clusters_r = clusters->summary.recall.value;
     const double scan_at_clusters = RecallAtPrecision(scan->summary.curve, clusters_p);
     const double clusters_at_scan = RecallAtPrecision(clusters->summary.curve, scan_p);
-    const bool beats = !std::isnan(clusters_p) && !std::isnan(scan_p) &&
-                       scan_at_clusters > clusters_r && scan_r > clusters_at_scan;
-    const bool loses = !std::isnan(clusters_p) && !std::isnan(scan_p) &&
-                       scan_at_clusters < clusters_r && scan_r < clusters_at_scan;
-    text +=
-        " At clusters' precision " + Fixed3(clusters_p) + " (recall " + Fixed3(clusters_r) +
-        "), scan reaches recall " + Fixed3(scan_at_clusters) + "; at scan's precision " +
-        Fixed3(scan_p) + " (recall " + Fixed3(scan_r) + "), clusters reach recall " +
-        Fixed3(clusters_at_scan) + ": scan " +
-        (beats   ? "beats clusters in recall at equal precision"
-         : loses ? "does not beat clusters in recall at equal precision (clusters win both ways)"
-                 : "and clusters each win at one of the two precisions (no clear winner)") +
-        ".";
+    // Scan beats clusters when it is at least as good at both precisions and better at one.
+    const double at_clusters = scan_at_clusters - clusters_r, at_scan = scan_r - clusters_at_scan;
+    const bool defined = !std::isnan(clusters_p) && !std::isnan(scan_p);
+    std::string verdict;
+    if (!defined) {
+      verdict = "and clusters cannot be compared (one made no detection at its threshold)";
+    } else if (at_clusters >= 0 && at_scan >= 0 && at_clusters + at_scan > 0) {
+      verdict = "beats clusters in recall at equal precision";
+    } else if (at_clusters <= 0 && at_scan <= 0 && at_clusters + at_scan < 0) {
+      verdict =
+          "does not beat clusters in recall at equal precision (clusters are at least as "
+          "good at both)";
+    } else if (at_clusters == 0 && at_scan == 0) {
+      verdict = "and clusters tie at both precisions";
+    } else {
+      verdict = "and clusters each win at one of the two precisions (no clear winner)";
+    }
+    text += " At clusters' precision " + Fixed3(clusters_p) + " (recall " + Fixed3(clusters_r) +
+            "), scan reaches recall " + Fixed3(scan_at_clusters) + "; at scan's precision " +
+            Fixed3(scan_p) + " (recall " + Fixed3(scan_r) + "), clusters reach recall " +
+            Fixed3(clusters_at_scan) + ": scan " + verdict + ".";
   }
   return text + "\n";
 }
