@@ -27,7 +27,7 @@ def main():
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.8), squeeze=False)
     for ax, (dataset, curves) in zip(axes[0], panels.items()):
         for label, (recall, precision) in curves.items():
-            ax.step([0.0] + recall, [precision[0] if precision else 1.0] + precision, where="post",
+            ax.step([0.0] + recall, [precision[0] if precision else 1.0] + precision, where="pre",
                     label=label, linewidth=1.3)
         ax.set_xlabel("recall")
         ax.set_ylabel("precision")

@@ -151,6 +151,17 @@ TEST_F(DetectionExperiment, WritesConsistentResultsForEveryMethod) {
   }
 }
 
+// cylhon detect --method pcl-people reads no model: no shipped one is needed.
+TEST_F(DetectionExperiment, DetectWithPclPeopleNeedsNoModel) {
+  const std::string out = dir_->File("pcl.csv");
+  const std::string log = Cylhon("detect --quiet --method pcl-people --recording " + work_ +
+                                     "/recordings/tiny_people --out " + out,
+                                 0, "CYLHON_MODELS_DIR=" + dir_->File("no_models"));
+  const std::string csv = testing::ReadBytes(out);
+  EXPECT_EQ(csv.rfind("session,frame,x_m,y_m,score,facing_deg,method\n", 0), 0u) << csv;
+  std::printf("%s%s", log.c_str(), csv.c_str());
+}
+
 // Checked before any work (no model is needed to see it).
 TEST(DetectionExperimentBadInput, AMissingRecordingIsOneLineNamingIt) {
   testing::TempDir dir("detection_missing");
