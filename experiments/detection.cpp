@@ -368,9 +368,9 @@ void RunDetection(const ExperimentContext& context) {
         if (!wants(name)) continue;
         spdlog::info("detection {}: {} with {}", dataset, name, model_path);
         DetectStats stats;
-        const std::vector<DetectionRow> rows =
-            DetectInRecording(recording, calibration, calibration_path, reconstruct,
-                              setup.descriptor, scan, method, scorer, Shard(), &stats);
+        const std::vector<DetectionRow> rows = DetectInRecording(
+            recording, calibration, calibration_path, reconstruct, setup.descriptor, scan, method,
+            scorer, Shard(), &stats, setup.threads);
         results.push_back(
             Evaluate(setup, dataset, name, "svm", setup.eval.threshold, Frames(labels, rows)));
         const double frames = std::max(stats.frames, 1);

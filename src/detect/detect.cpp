@@ -1,16 +1,22 @@
 #include "detect/detect.h"
 
+#include <time.h>
+
 #include <cstdio>
 #include <ctime>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/parallel.h"
 
 namespace cylhon {
 namespace {
 
-double SecondsSince(std::clock_t start) {
-  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+// CPU time of the calling thread (std::clock() would add the other threads' work).
+double ThreadCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
 }
 
 }  // namespace
@@ -37,69 +43,116 @@ std::string DetectMethodName(DetectMethod method) {
 
 bool DetectMethodNeedsModel(DetectMethod method) { return method != DetectMethod::kPclPeople; }
 
+namespace {
+
+// One frame's detections and what finding them cost (CPU time of the thread that did it).
+struct FrameResult {
+  std::vector<Detection> found;
+  DetectStats stats;
+};
+
+FrameResult DetectFrame(const std::string& session, int frame,
+                        const std::vector<OrganizedView>& views, const Calibration& calibration,
+                        const ReconstructOptions& reconstruct, const DescriptorOptions& descriptor,
+                        const ScanOptions& scan, DetectMethod method,
+                        const CylinderScorer& scorer) {
+  FrameResult result;
+  result.stats.frames = 1;
+  double start = ThreadCpuSeconds();
+  OrientedCloud remaining;
+  const std::vector<FrameCandidate> candidates =
+      ReconstructFrame(views, calibration, reconstruct, nullptr, &remaining);
+  result.stats.seconds_reconstruct = ThreadCpuSeconds() - start;
+  start = ThreadCpuSeconds();
+  if (method == DetectMethod::kScan) {
+    ScanStats scan_stats;
+    result.found =
+        ScanCloud(remaining.points, remaining.normals, descriptor, scan, scorer, &scan_stats);
+    result.stats.scored_cells = scan_stats.scored_cells;
+    spdlog::debug(
+        "{}/{}: {} points after floor/walls, {} of {} grid cells scored, {} points "
+        "gathered, {} detections",
+        session, frame, scan_stats.points, scan_stats.scored_cells, scan_stats.grid_cells,
+        scan_stats.points_gathered, result.found.size());
+  } else {
+    const CylHon describer(descriptor);
+    const std::vector<double> hypotheses = HypothesisAngles(descriptor);
+    std::vector<float> row(describer.dimension());
+    for (const FrameCandidate& candidate : candidates) {
+      const PreparedCloud prepared =
+          describer.Prepare(candidate.cpc.points_in_world, candidate.cpc.normals_in_world);
+      if (prepared.points_inside < descriptor.min_points) continue;
+      ++result.stats.candidates;
+      Detection detection;
+      detection.x_m = prepared.axis_xy.x();
+      detection.y_m = prepared.axis_xy.y();
+      detection.points = prepared.points_inside;
+      detection.score = -INFINITY;
+      for (double hypothesis_deg : hypotheses) {
+        describer.Describe(prepared, hypothesis_deg, row.data());
+        const double score = scorer(row.data(), describer.dimension());
+        if (score > detection.score) {
+          detection.score = score;
+          detection.facing_deg = hypothesis_deg;
+        }
+      }
+      if (detection.score >= scan.min_score) result.found.push_back(detection);
+    }
+  }
+  result.stats.seconds_score = ThreadCpuSeconds() - start;
+  return result;
+}
+
+}  // namespace
+
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
-    const CylinderScorer& scorer, const Shard& shard, DetectStats* stats) {
+    const CylinderScorer& scorer, const Shard& shard, DetectStats* stats, int threads) {
   if (method == DetectMethod::kPclPeople) {
     return MergeKinects(DetectPclPeopleEachKinect(recording_dir, calibration, calibration_name,
                                                   scan.pcl_min_confidence, shard, stats),
                         scan.nms_radius_m);
   }
   CYLHON_CHECK(scorer);
+  CYLHON_CHECK(threads >= 1);
   DetectStats local;
   std::vector<DetectionRow> rows;
-  const CylHon describer(descriptor);
-  const std::vector<double> hypotheses = HypothesisAngles(descriptor);
-  std::vector<float> row(describer.dimension());
+  // Frames are read in order and detected in batches of 2 × threads (each frame's views held
+  // until its batch is done); results are appended in frame order, so they do not depend on the
+  // thread count.
+  struct Pending {
+    std::string session;
+    int frame = 0;
+    std::vector<OrganizedView> views;
+  };
+  std::vector<Pending> batch;
+  const auto flush = [&] {
+    std::vector<FrameResult> results(batch.size());
+    ParallelFor(batch.size(), threads, [&](size_t i) {
+      results[i] = DetectFrame(batch[i].session, batch[i].frame, batch[i].views, calibration,
+                               reconstruct, descriptor, scan, method, scorer);
+    });
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const DetectStats& frame = results[i].stats;
+      local.frames += frame.frames;
+      local.scored_cells += frame.scored_cells;
+      local.candidates += frame.candidates;
+      local.seconds_reconstruct += frame.seconds_reconstruct;
+      local.seconds_score += frame.seconds_score;
+      for (const Detection& detection : results[i].found)
+        rows.push_back({batch[i].session, batch[i].frame, detection, method});
+    }
+    batch.clear();
+  };
   ForEachRecordingFrame(
       recording_dir, calibration, reconstruct, shard, calibration_name,
       [&](const std::string& session, int frame, std::vector<OrganizedView>* views, double) {
-        ++local.frames;
-        std::clock_t start = std::clock();
-        OrientedCloud remaining;
-        const std::vector<FrameCandidate> candidates =
-            ReconstructFrame(*views, calibration, reconstruct, nullptr, &remaining);
-        local.seconds_reconstruct += SecondsSince(start);
-        start = std::clock();
-        std::vector<Detection> found;
-        if (method == DetectMethod::kScan) {
-          ScanStats scan_stats;
-          found =
-              ScanCloud(remaining.points, remaining.normals, descriptor, scan, scorer, &scan_stats);
-          local.scored_cells += scan_stats.scored_cells;
-          spdlog::debug(
-              "{}/{}: {} points after floor/walls, {} of {} grid cells scored, {} points "
-              "gathered, {} detections",
-              session, frame, scan_stats.points, scan_stats.scored_cells, scan_stats.grid_cells,
-              scan_stats.points_gathered, found.size());
-        } else {
-          for (const FrameCandidate& candidate : candidates) {
-            const PreparedCloud prepared =
-                describer.Prepare(candidate.cpc.points_in_world, candidate.cpc.normals_in_world);
-            if (prepared.points_inside < descriptor.min_points) continue;
-            ++local.candidates;
-            Detection detection;
-            detection.x_m = prepared.axis_xy.x();
-            detection.y_m = prepared.axis_xy.y();
-            detection.points = prepared.points_inside;
-            detection.score = -INFINITY;
-            for (double hypothesis_deg : hypotheses) {
-              describer.Describe(prepared, hypothesis_deg, row.data());
-              const double score = scorer(row.data(), describer.dimension());
-              if (score > detection.score) {
-                detection.score = score;
-                detection.facing_deg = hypothesis_deg;
-              }
-            }
-            if (detection.score >= scan.min_score) found.push_back(detection);
-          }
-        }
-        local.seconds_score += SecondsSince(start);
-        for (const Detection& detection : found)
-          rows.push_back({session, frame, detection, method});
+        batch.push_back({session, frame, std::move(*views)});
+        if (batch.size() >= size_t(2 * threads)) flush();
       });
+  flush();
   if (stats != nullptr) *stats = local;
   return rows;
 }

@@ -56,7 +56,7 @@ struct DetectStats {
   size_t scored_cells = 0;         // scan: cells described and scored, all frames
   size_t candidates = 0;           // clusters: CPC candidates scored, all frames
   size_t pcl_clusters = 0;         // pcl-people: person clusters PCL scored, all Kinects
-  double seconds_reconstruct = 0;  // CPU time: views -> cloud after floor/wall removal
+  double seconds_reconstruct = 0;  // CPU time (all threads): views -> cloud after floor/walls
   double seconds_score = 0;        // CPU time: describing and scoring
 };
 
@@ -64,12 +64,16 @@ struct DetectStats {
 /// sessions). Clusters: a candidate scoring at least scan.min_score is a detection at its centroid
 /// (candidates with fewer than descriptor.min_points points inside the cylinder are not scored).
 /// pcl-people: `scorer` is not used (may be empty); MergeKinects(DetectPclPeopleEachKinect(...)).
+/// `threads`: scan and clusters detect frames in parallel (core/parallel.h; `scorer` must be
+/// thread-safe, as SvmModel::Score is); the rows do not depend on it. CPU times are summed over
+/// threads.
 /// Throws cylhon::Error as ForEachRecordingFrame does.
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
-    const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr);
+    const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
+    int threads = 1);
 
 /// \brief PCL's people detections of every Kinect of every frame the shard owns (as
 /// ForEachRecordingFrame numbers them), each on the floor in the world frame, confidence >=

@@ -75,13 +75,11 @@ class DetectionExperiment : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
 
-  static std::string Run(const std::string& out, const std::string& datasets = "tiny_people",
-                         int expected = 0) {
+  static std::string Run(const std::string& out, const std::string& extra = "") {
     return Cylhon("experiment detection --quiet --set experiment.work_dir=" + work_ +
-                      " --set experiment.detection_datasets=" + datasets +
-                      " --set experiment.detection_models_dir=" + models_ +
-                      " --set eval.bootstrap_replicates=50 --out " + out,
-                  expected);
+                  " --set experiment.detection_datasets=tiny_people" +
+                  " --set experiment.detection_models_dir=" + models_ +
+                  " --set eval.bootstrap_replicates=50 --out " + out + extra);
   }
 
   static testing::TempDir* dir_;
@@ -143,9 +141,9 @@ TEST_F(DetectionExperiment, WritesConsistentResultsForEveryMethod) {
   EXPECT_NE(table.find("On tiny_people, the highest AP:"), std::string::npos) << table;
   EXPECT_NE(table.find("scan reaches recall"), std::string::npos) << table;
   std::printf("%s\n%s", testing::ReadBytes(out + "/metrics.csv").c_str(), table.c_str());
-  // The same config gives the same bytes.
+  // The same config gives the same bytes, on any number of threads.
   const std::string again = dir_->File("results/again");
-  Run(again);
+  Run(again, " --threads 2");
   for (const char* file : {"metrics.csv", "pr.csv", "table.md", "detection.ini", "pr.png"}) {
     EXPECT_EQ(testing::ReadBytes(out + "/" + file), testing::ReadBytes(again + "/" + file)) << file;
   }
