@@ -320,6 +320,11 @@ void PlotPr(const ExperimentContext& context) {
 }  // namespace
 
 void RunDetection(const ExperimentContext& context) {
+  if (!context.shard.IsWhole()) {  // no sweep points to cache: the whole run does the work
+    spdlog::info("detection shard {}: nothing to cache; run without --shard",
+                 context.shard.ToString());
+    return;
+  }
   const ExperimentSetup setup = ExperimentSetup::From(context);
   const ExperimentOptions& options = setup.experiment;
   const ReconstructOptions reconstruct = ReconstructOptionsBinding().Parse(context.config);
