@@ -375,7 +375,7 @@ void RunDetection(const ExperimentContext& context) {
         DetectStats stats;
         const std::vector<DetectionRow> rows = DetectInRecording(
             recording, calibration, calibration_path, reconstruct, setup.descriptor, scan, method,
-            scorer, Shard(), &stats, setup.threads);
+            scorer, Shard(), &stats, nullptr, setup.threads);
         results.push_back(
             Evaluate(setup, dataset, name, "svm", setup.eval.threshold, Frames(labels, rows)));
         const double frames = std::max(stats.frames, 1);

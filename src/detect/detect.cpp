@@ -49,6 +49,7 @@ namespace {
 struct FrameResult {
   std::vector<Detection> found;
   DetectStats stats;
+  OrientedCloud remaining;  // after floor/wall removal, kept for on_frame
 };
 
 FrameResult DetectFrame(const std::string& session, int frame,
@@ -59,7 +60,7 @@ FrameResult DetectFrame(const std::string& session, int frame,
   FrameResult result;
   result.stats.frames = 1;
   double start = ThreadCpuSeconds();
-  OrientedCloud remaining;
+  OrientedCloud& remaining = result.remaining;
   const std::vector<FrameCandidate> candidates =
       ReconstructFrame(views, calibration, reconstruct, nullptr, &remaining);
   result.stats.seconds_reconstruct = ThreadCpuSeconds() - start;
@@ -109,7 +110,8 @@ std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
-    const CylinderScorer& scorer, const Shard& shard, DetectStats* stats, int threads) {
+    const CylinderScorer& scorer, const Shard& shard, DetectStats* stats,
+    const DetectedFrameSink& on_frame, int threads) {
   if (method == DetectMethod::kPclPeople) {
     return MergeKinects(DetectPclPeopleEachKinect(recording_dir, calibration, calibration_name,
                                                   scan.pcl_min_confidence, shard, stats),
@@ -141,6 +143,10 @@ std::vector<DetectionRow> DetectInRecording(
       local.candidates += frame.candidates;
       local.seconds_reconstruct += frame.seconds_reconstruct;
       local.seconds_score += frame.seconds_score;
+      if (on_frame) {
+        on_frame({batch[i].session, batch[i].frame, batch[i].views, results[i].remaining,
+                  results[i].found});
+      }
       for (const Detection& detection : results[i].found)
         rows.push_back({batch[i].session, batch[i].frame, detection, method});
     }

@@ -18,6 +18,7 @@
 // counted once" rule, here made a list of detections.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,16 @@ struct DetectStats {
   double seconds_score = 0;        // CPU time: describing and scoring
 };
 
+/// \brief One frame as DetectInRecording saw it (e.g. for a preview; valid during the call only).
+struct DetectedFrame {
+  const std::string& session;
+  int frame;
+  const std::vector<OrganizedView>& views;  // views[k]: Kinect k+1's, camera frame, full size
+  const OrientedCloud& remaining;           // world frame, after floor/wall removal
+  const std::vector<Detection>& detections;
+};
+using DetectedFrameSink = std::function<void(const DetectedFrame& frame)>;
+
 /// \brief The people in every frame of the recording the shard owns (frames numbered across
 /// sessions). Clusters: a candidate scoring at least scan.min_score is a detection at its centroid
 /// (candidates with fewer than descriptor.min_points points inside the cylinder are not scored).
@@ -67,13 +78,15 @@ struct DetectStats {
 /// `threads`: scan and clusters detect frames in parallel (core/parallel.h; `scorer` must be
 /// thread-safe, as SvmModel::Score is); the rows do not depend on it. CPU times are summed over
 /// threads.
+/// `on_frame`, when given, is called once per frame after its detections are found, in frame
+/// order (scan and clusters only).
 /// Throws cylhon::Error as ForEachRecordingFrame does.
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
     const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
-    int threads = 1);
+    const DetectedFrameSink& on_frame = nullptr, int threads = 1);
 
 /// \brief PCL's people detections of every Kinect of every frame the shard owns (as
 /// ForEachRecordingFrame numbers them), each on the floor in the world frame, confidence >=
