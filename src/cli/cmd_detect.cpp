@@ -1,9 +1,9 @@
-// cylhon detect --recording DIR [--model M] --out detections.csv [--method scan|clusters]
+// cylhon detect --recording DIR [--model M] --out detections.csv [--method M]
 // [--preview DIR [--preview-frames N]]: where the people are in every frame of a recording,
 // labels.csv or not (detect/detect.h), and a picture of the first N frames (detect/preview.h).
 // Without --model, the shipped model for the recording's Kinect count (detect/default_models.h).
 // Refuses a model whose layout file (model.svm.descriptors) differs from the [descriptor]
-// options. Owns [scan].
+// options. Owns [scan]. --method pcl-people reads no model (PCL's own SVM).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -71,19 +71,23 @@ int RunDetect(const CommandContext& context) {
   } else {
     calibration_path = recording + "/calibration_initial.yml";
   }
-  // Without --model: the shipped one for this many Kinects (a single view and a complete cloud
-  // look different enough that a model of one kind misses people in the other).
-  const int kinect_count = ReadRecordingInfo(recording).kinect_count;
-  const std::string model_path = context.args.count("model")
-                                     ? context.args["model"].as<std::string>()
-                                     : FindDefaultModel(kinect_count);
-  if (!context.args.count("model")) {
-    spdlog::info("detect: {} Kinect(s): the shipped {} model {}", kinect_count,
-                 DefaultModelKindName(DefaultModelFor(kinect_count)), model_path);
-  }
-  const SvmModel model = SvmModel::Load(model_path);
-  CheckModelLayout(model, model_path, descriptor);
   const Calibration calibration = ReadCalibration(calibration_path);
+  // Without --model: the shipped one for this many Kinects (a single view and a complete cloud
+  // look different enough that a model of one kind misses people in the other). pcl-people uses
+  // PCL's own SVM: no model is read.
+  SvmModel model;
+  std::string model_path = "none (PCL's people SVM)";
+  if (DetectMethodNeedsModel(method)) {
+    const int kinect_count = ReadRecordingInfo(recording).kinect_count;
+    model_path = context.args.count("model") ? context.args["model"].as<std::string>()
+                                             : FindDefaultModel(kinect_count);
+    if (!context.args.count("model")) {
+      spdlog::info("detect: {} Kinect(s): the shipped {} model {}", kinect_count,
+                   DefaultModelKindName(DefaultModelFor(kinect_count)), model_path);
+    }
+    model = SvmModel::Load(model_path);
+    CheckModelLayout(model, model_path, descriptor);
+  }
   spdlog::info("detect: {} with calibration {}, model {}, method {}", recording, calibration_path,
                model_path, DetectMethodName(method));
 
@@ -127,8 +131,12 @@ int RunDetect(const CommandContext& context) {
       "%zu detections in %d frames (%s; %s %zu; CPU: reconstruction %.2f s, describe + "
       "score %.2f s) -> %s\n",
       rows.size(), stats.frames, DetectMethodName(method).c_str(),
-      method == DetectMethod::kScan ? "grid cells scored" : "candidates scored",
-      method == DetectMethod::kScan ? stats.scored_cells : stats.candidates,
+      method == DetectMethod::kScan       ? "grid cells scored"
+      : method == DetectMethod::kClusters ? "candidates scored"
+                                          : "PCL person clusters",
+      method == DetectMethod::kScan       ? stats.scored_cells
+      : method == DetectMethod::kClusters ? stats.candidates
+                                          : stats.pcl_clusters,
       stats.seconds_reconstruct, stats.seconds_score, out_path.c_str());
   return 0;
 }
@@ -138,7 +146,7 @@ const bool kRegistered =
         {"detect",
          "where the people are in every frame of a recording (detections.csv)",
          "cylhon detect --recording DIR [--model M] --out detections.csv "
-         "[--method scan|clusters] [--calibration FILE]\n"
+         "[--method scan|clusters|pcl-people] [--calibration FILE]\n"
          "  [--preview DIR [--preview-frames N]]\n\n"
          "Without --model, the model shipped in models/ ($CYLHON_MODELS_DIR when set, else the "
          "source\ntree's models/; written by make reproduce) for the recording's Kinect count: "
@@ -152,7 +160,9 @@ const bool kRegistered =
              "needed. scan: the cylinder at every\n[scan] grid_step_m cell of the floor, "
              "non-maximum suppression within nms_radius_m; clusters:\none cylinder per "
              "Euclidean cluster of the reconstruction. A detection scores at least\n"
-             "scan.min_score. The model's layout file must match [descriptor].\n\n"
+             "scan.min_score. The model's layout file must match [descriptor]. pcl-people: PCL's\n"
+             "people detector on each Kinect (no model), the Kinects merged within nms_radius_m,\n"
+             "confidence >= scan.pcl_min_confidence, facing_deg nan (no preview).\n\n"
              "--preview DIR: one PNG per frame for the first N frames (--preview-frames, default "
              "20),\nDIR/<session>_f<frame>.png: each Kinect's RGB (its depth in grey when the "
              "recording has no\ncolour) with every detection's cylinder ([descriptor] radius_m, "
@@ -168,7 +178,8 @@ const bool kRegistered =
                "for the recording's Kinect count (models/spc.svm.xz for 1, models/cpc.svm.xz "
                "for more)")("out", po::value<std::string>(), "detections.csv to write")(
                "method", po::value<std::string>()->default_value("scan"),
-               "scan (dense cylinder scan + NMS) or clusters (one cylinder per cluster)")(
+               "scan (dense cylinder scan + NMS), clusters (one cylinder per cluster) or "
+               "pcl-people (PCL's people detector, no model)")(
                "calibration", po::value<std::string>(),
                "calibration file (default: DIR/calibration.yml if it exists, else "
                "DIR/calibration_initial.yml)")(
