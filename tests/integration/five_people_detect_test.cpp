@@ -2,9 +2,9 @@
 // from behind, two nearly touching; data/pcl/PROVENANCE.md) through `cylhon import
 // --estimate-floor` and `cylhon detect` with the shipped single-view model at the default settings
 // finds the five people within 0.3 m on the floor and nothing else within 3.5 m of the camera.
-// The second half is not met yet by the model `make reproduce` ships (one false detection at
-// (0.95, 2.75), 2.9 m from the camera, score 0.63, at 4362e4d): its test is DISABLED_ until the
-// scan's own negatives join the training (issue 17), so ctest reports it as disabled, not passed.
+// The second half holds since the shipped models train with the scan's own negatives
+// ([scan_negatives] in configs/models.ini): before, a cylinder 0.43 m off a person's centre scored
+// 0.63 and survived the non-maximum suppression as a sixth detection 2.9 m from the camera.
 // Skipped while no model ships (before `make reproduce` has written models/spc.svm.xz, or
 // $CYLHON_MODELS_DIR's).
 //
@@ -106,8 +106,7 @@ TEST(FivePeopleDetect, ImportThenDetectFindsEachOfTheFivePeople) {
   }
 }
 
-// Not met yet (see the header): kept so that the criterion is run the day it holds.
-TEST(FivePeopleDetect, DISABLED_NothingElseWithin3_5mOfTheCamera) {
+TEST(FivePeopleDetect, NothingElseWithin3_5mOfTheCamera) {
   const std::string model = DefaultModelsDir() + "/spc.svm.xz";
   if (!fs::exists(model)) GTEST_SKIP() << model << " does not exist yet (make reproduce)";
   FivePeopleRun run;
