@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -48,7 +49,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kMethods = {"scan", "clusters", "pcl-people-sc", "pcl-people-cc"};
+const std::vector<std::string> kMethods = {"scan",          "clusters",    "pcl-people-sc",
+                                           "pcl-people-cc", "scan-linear", "scan-cascade"};
 
 // One row of metrics.csv.
 struct MethodResult {
@@ -335,7 +337,12 @@ void RunDetection(const ExperimentContext& context) {
   for (const std::string& method : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), method) == kMethods.end())
       throw Error("[experiment] detection_methods: '" + method +
-                  "' is not one of scan, clusters, pcl-people-sc, pcl-people-cc");
+                  "' is not one of scan, clusters, pcl-people-sc, pcl-people-cc, scan-linear, "
+                  "scan-cascade");
+    if ((method == "scan-linear" || method == "scan-cascade") &&
+        options.detection_first_pass_dir.empty())
+      throw Error("[experiment] detection_methods: " + method +
+                  " needs [experiment] detection_first_pass_dir (a folder with the linear models)");
   }
   const auto wants = [&](const std::string& method) {
     return std::find(methods.begin(), methods.end(), method) != methods.end();
@@ -361,6 +368,51 @@ void RunDetection(const ExperimentContext& context) {
     const Calibration calibration = ReadCalibration(calibration_path);
     const RecordingInfo info = ReadRecordingInfo(recording);
     const std::vector<FrameLabel> labels = ReadLabels(recording + "/labels.csv");
+    if (wants("scan-linear") || wants("scan-cascade")) {
+      ExperimentOptions first_pass_options = options;
+      first_pass_options.detection_models_dir = options.detection_first_pass_dir;
+      const std::string linear_path = ModelPath(first_pass_options, info.kinect_count);
+      const std::string full_path = ModelPath(options, info.kinect_count);
+      CheckLayout(linear_path, setup.descriptor);
+      CheckLayout(full_path, setup.descriptor);
+      const SvmModel linear = SvmModel::Load(linear_path);
+      const SvmModel full = SvmModel::Load(full_path);
+      const CylinderScorer linear_scorer = [&linear](const float* row, int dimension) {
+        return linear.Score(row, dimension);
+      };
+      const CylinderScorer full_scorer = [&full](const float* row, int dimension) {
+        return full.Score(row, dimension);
+      };
+      for (const std::string name : {"scan-linear", "scan-cascade"}) {
+        if (!wants(name)) continue;
+        std::atomic<size_t> full_calls{0};
+        const bool cascade = name == std::string("scan-cascade");
+        const CylinderScorer scorer =
+            cascade ? FirstPassScorer(linear_scorer, scan.first_pass_min_score, full_scorer,
+                                      &full_calls)
+                    : linear_scorer;
+        const std::string setting =
+            cascade ? "linear >= " + Fixed(scan.first_pass_min_score, 2) + ", then rbf" : "linear";
+        spdlog::info("detection {}: {} with {}{}", dataset, name, linear_path,
+                     cascade ? " then " + full_path : std::string());
+        DetectStats stats;
+        const std::vector<DetectionRow> rows = DetectInRecording(
+            recording, calibration, calibration_path, reconstruct, setup.descriptor, scan,
+            DetectMethod::kScan, scorer, Shard(), &stats, nullptr, setup.threads);
+        results.push_back(
+            Evaluate(setup, dataset, name, setting, setup.eval.threshold, Frames(labels, rows)));
+        const double frames = std::max(stats.frames, 1);
+        timing += dataset + " " + name + ": " + std::to_string(stats.frames) +
+                  " frames, reconstruction " + Fixed(stats.seconds_reconstruct / frames, 3) +
+                  " s/frame, describe + score " + Fixed(stats.seconds_score / frames, 3) +
+                  " s/frame";
+        if (cascade)
+          timing += ", " + std::to_string(full_calls.load()) + " of " +
+                    std::to_string(stats.scored_cells * HypothesisAngles(setup.descriptor).size()) +
+                    " rows to the rbf";
+        timing += "\n";
+      }
+    }
     if (wants("scan") || wants("clusters")) {
       const std::string model_path = ModelPath(options, info.kinect_count);
       CheckLayout(model_path, setup.descriptor);

@@ -8,9 +8,12 @@ namespace cylhon {
 const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding() {
   static const auto* binding = [] {
     using O = ExperimentOptions;
-    auto* b = new OptionsBinding<O>("experiment", "The paper's experiments (cylhon experiment NAME)");
-    b->Text("work_dir", &O::work_dir, "folder with candidates/<dataset>.h5 and the descriptor/model caches")
-        .Text("train_dataset", &O::train_dataset, "training dataset (validation subjects are split from it)")
+    auto* b =
+        new OptionsBinding<O>("experiment", "The paper's experiments (cylhon experiment NAME)");
+    b->Text("work_dir", &O::work_dir,
+            "folder with candidates/<dataset>.h5 and the descriptor/model caches")
+        .Text("train_dataset", &O::train_dataset,
+              "training dataset (validation subjects are split from it)")
         .Text("test_datasets", &O::test_datasets, "comma list of test datasets")
         .Real("validation_fraction", &O::validation_fraction, 0.05, 0.9,
               "share of training subjects held out to choose parameters (never the test sets)")
@@ -20,13 +23,15 @@ const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding() {
         .Text("azimuth_values", &O::azimuth_values, "azimuth cuts sweep (table1)")
         .Text("axial_values", &O::axial_values, "axial cuts sweep (table1)")
         .Text("height_values", &O::height_values, "cylinder height sweep, m (table1)")
-        .Text("orientation_hypotheses", &O::orientation_hypotheses, "numbers of hypotheses (orientation)")
+        .Text("orientation_hypotheses", &O::orientation_hypotheses,
+              "numbers of hypotheses (orientation)")
         .Text("roc_split", &O::roc_split, "test split shown in the ROC figures")
         .Flag("plot", &O::plot, "draw roc.png with scripts/plot_roc.py (Debian python3-matplotlib)")
         .Text("detection_datasets", &O::detection_datasets,
               "detection: comma list of recordings <work_dir>/recordings/<name>")
         .Text("detection_methods", &O::detection_methods,
-              "detection: comma list of scan, clusters, pcl-people-sc, pcl-people-cc")
+              "detection: comma list of scan, clusters, pcl-people-sc, pcl-people-cc, scan-linear, "
+              "scan-cascade (the last two need detection_first_pass_dir)")
         .Text("detection_models_dir", &O::detection_models_dir,
               "detection: folder with cpc.svm(.xz) and spc.svm(.xz) (empty: the shipped models/)")
         .Real("detection_match_radius_m", &O::detection_match_radius_m, 0.01, 5.0,
@@ -35,7 +40,11 @@ const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding() {
               "detection: scan/clusters keep detections down to this score for the PR curves "
               "([eval] threshold decides P/R/F/MODA)")
         .Real("detection_pcl_threshold", &O::detection_pcl_threshold, -1e9, 1e9,
-              "detection: PCL people's decision threshold (table2's max-F1 choice on train)");
+              "detection: PCL people's decision threshold (table2's max-F1 choice on train)")
+        .Text("detection_first_pass_dir", &O::detection_first_pass_dir,
+              "detection: folder with linear cpc.svm(.xz) / spc.svm(.xz) for the methods "
+              "scan-linear (the linear model alone) and scan-cascade (linear first pass, then the "
+              "RBF on its survivors, [scan] first_pass_min_score)");
     return b;
   }();
   return *binding;
@@ -43,7 +52,9 @@ const OptionsBinding<ExperimentOptions>& ExperimentOptionsBinding() {
 
 const std::vector<ExperimentEntry>& Experiments() {
   static const std::vector<ExperimentEntry> entries = {
-      {"table1", "descriptor parameter sweep chosen on validation; test_hard/test_easy (Table 1, §3.1)", RunTable1},
+      {"table1",
+       "descriptor parameter sweep chosen on validation; test_hard/test_easy (Table 1, §3.1)",
+       RunTable1},
       {"fig9", "ROC per cylinder radius (Fig. 9)", RunFig9},
       {"fig10", "ROC per polyhedron (Fig. 10)", RunFig10},
       {"fig11", "CPC vs Max-SPC vs SPC (Fig. 11, §3.2)", RunFig11},

@@ -110,7 +110,7 @@ for dataset in "${DATASETS[@]}"; do
   fi
 done
 
-# ---- the shipped detectors (issue 17): models/{cpc,spc}.svm.xz + .descriptors + PROVENANCE ----
+# ---- the shipped detectors (issue 17): models/{,first_pass/}{cpc,spc}.svm.xz + .descriptors + PROVENANCE ----
 # Trained on train's candidates right here, before the experiments: they need nothing the
 # experiments make (C and gamma are fixed in configs/models.ini), and a failed or interrupted
 # experiment run then still leaves them. cpc: the complete point clouds (for recordings of several
@@ -119,65 +119,82 @@ done
 # cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/shipped_models, moved into
 # MODELS with PROVENANCE last, so a present PROVENANCE means a complete set.
 ship_models() {
-  local candidates=$WORK/candidates/train.h5 staging=$WORK/shipped_models kind views key size
-  local files=(cpc.svm.xz cpc.svm.descriptors spc.svm.xz spc.svm.descriptors)
+  local candidates=$WORK/candidates/train.h5 staging=$WORK/shipped_models model views kernel key size
+  local version file stem
+  # model (path under MODELS), descriptor views, kernel: the RBF detectors and their linear first
+  # passes (cylhon detect --first-pass; the detection experiment's scan-linear and scan-cascade).
+  local models=("cpc cpc rbf" "spc single rbf" "first_pass/cpc cpc linear" "first_pass/spc single linear")
   if [[ ! -f $candidates ]]; then log "models: $candidates is missing"; return 1; fi
-  key=$({ sha256sum "$candidates" configs/models.ini | cut -d' ' -f1; "$CYLHON" --version; } |
+  version=$("$CYLHON" --version)
+  key=$({ sha256sum "$candidates" configs/models.ini | cut -d' ' -f1; echo "$version"; } |
     sha256sum | cut -d' ' -f1)
   local complete=1
-  for file in "${files[@]}" PROVENANCE; do [[ -f $MODELS/$file ]] || complete=0; done
-  if [[ $complete -eq 1 ]] && grep -qx "inputs = $key" "$MODELS/PROVENANCE"; then
+  for entry in "${models[@]}"; do
+    read -r model views kernel <<<"$entry"
+    for file in "$model.svm.xz" "$model.svm.descriptors"; do [[ -f $MODELS/$file ]] || complete=0; done
+  done
+  if [[ $complete -eq 1 && -f $MODELS/PROVENANCE ]] && grep -qx "inputs = $key" "$MODELS/PROVENANCE"; then
     log "models: $MODELS up to date"
     return 0
   fi
-  mkdir -p "$staging" "$MODELS"
-  # Both trainings are single-threaded libsvm runs: with JOBS > 1 they run side by side.
-  local pids=()
-  for kind in cpc spc; do
-    views=$([[ $kind == cpc ]] && echo cpc || echo single)
-    log "models: describe + train $kind (descriptor.views = $views)"
+  mkdir -p "$staging" "$MODELS/first_pass"
+  for views in cpc single; do
+    log "models: describe train (descriptor.views = $views)"
     "$CYLHON" describe --quiet --config configs/models.ini --set "descriptor.views=$views" \
-      --candidates "$candidates" --out "$staging/$kind.descriptors.h5"
+      --candidates "$candidates" --out "$staging/$views.descriptors.h5"
+  done
+  # Each training is a single-threaded libsvm run: with JOBS > 1 they run side by side.
+  local pids=()
+  for entry in "${models[@]}"; do
+    read -r model views kernel <<<"$entry"
+    stem=$staging/${model//\//_}
+    log "models: train $model ($kernel, descriptor.views = $views)"
+    local command=("$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views"
+      --set "svm.kernel=$kernel" --descriptors "$staging/$views.descriptors.h5" --out "$stem.svm")
     if [[ $JOBS -gt 1 ]]; then
-      "$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views" \
-        --descriptors "$staging/$kind.descriptors.h5" --out "$staging/$kind.svm" >"$staging/$kind.train.txt" &
+      "${command[@]}" >"$stem.train.txt" &
       pids+=($!)
     else
-      "$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views" \
-        --descriptors "$staging/$kind.descriptors.h5" --out "$staging/$kind.svm" >"$staging/$kind.train.txt"
+      "${command[@]}" >"$stem.train.txt"
     fi
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
-  for kind in cpc spc; do
-    xz -9 --threads=1 --stdout "$staging/$kind.svm" >"$staging/$kind.svm.xz"
-    size=$(stat -c %s "$staging/$kind.svm.xz")
+  for entry in "${models[@]}"; do
+    read -r model views kernel <<<"$entry"
+    stem=$staging/${model//\//_}
+    xz -9 --threads=1 --stdout "$stem.svm" >"$stem.svm.xz"
+    size=$(stat -c %s "$stem.svm.xz")
     if [[ $size -ge $((8 * 1024 * 1024)) ]]; then
-      log "models: $kind.svm.xz is $size bytes (the limit is 8 MB): not shipped"
+      log "models: $model.svm.xz is $size bytes (the limit is 8 MB): not shipped"
       return 1
     fi
   done
   {
     echo "# What produced the detectors in this folder (scripts/reproduce.sh; models/README.md)."
     echo "inputs = $key"
-    echo "cylhon = $("$CYLHON" --version)"
+    echo "cylhon = $version"
     echo "source = $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo ' (uncommitted changes)')"
     echo "dataset = train (configs/datasets/train.ini): $candidates, sha256 $(sha256sum "$candidates" | cut -d' ' -f1)"
     echo "options = configs/models.ini, sha256 $(sha256sum configs/models.ini | cut -d' ' -f1);" \
       "[descriptor] and the rest: configs/default.ini's defaults"
     grep -v '^#' configs/models.ini | grep . | sed 's/^/  /'
-    for kind in cpc spc; do
-      echo "$kind.svm.xz = descriptor.views = $([[ $kind == cpc ]] && echo cpc || echo single)," \
-        "$(stat -c %s "$staging/$kind.svm") bytes, $(stat -c %s "$staging/$kind.svm.xz") compressed"
-      sed 's/^/  /' "$staging/$kind.train.txt"
+    for entry in "${models[@]}"; do
+      read -r model views kernel <<<"$entry"
+      stem=$staging/${model//\//_}
+      echo "$model.svm.xz = svm.kernel = $kernel, descriptor.views = $views," \
+        "$(stat -c %s "$stem.svm") bytes, $(stat -c %s "$stem.svm.xz") compressed"
+      sed 's/^/  /' "$stem.train.txt"
     done
   } >"$staging/PROVENANCE"
   rm -f "$MODELS/PROVENANCE"
-  for kind in cpc spc; do
-    mv "$staging/$kind.svm.xz" "$MODELS/$kind.svm.xz"
-    cp "$staging/$kind.svm.descriptors" "$MODELS/$kind.svm.descriptors"
+  for entry in "${models[@]}"; do
+    read -r model views kernel <<<"$entry"
+    stem=$staging/${model//\//_}
+    mv "$stem.svm.xz" "$MODELS/$model.svm.xz"
+    cp "$stem.svm.descriptors" "$MODELS/$model.svm.descriptors"
   done
   mv "$staging/PROVENANCE" "$MODELS/PROVENANCE"
-  log "models: $MODELS/{cpc,spc}.svm.xz written"
+  log "models: $MODELS/{cpc,spc}.svm.xz and $MODELS/first_pass/{cpc,spc}.svm.xz written"
 }
 ship_models
 # ---- end of the shipped detectors ----

@@ -88,6 +88,25 @@ int RunDetect(const CommandContext& context) {
     model = SvmModel::Load(model_path);
     CheckModelLayout(model, model_path, descriptor);
   }
+  // --first-pass: a cheap model (e.g. linear) scores every cylinder, the model only its survivors.
+  SvmModel first_pass;
+  if (context.args.count("first-pass")) {
+    if (!DetectMethodNeedsModel(method))
+      throw UsageError("cylhon detect: --first-pass needs --method scan or clusters");
+    const std::string first_pass_path = context.args["first-pass"].as<std::string>();
+    first_pass = SvmModel::Load(first_pass_path);
+    CheckModelLayout(first_pass, first_pass_path, descriptor);
+    spdlog::info("detect: first pass {}: the model scores the cylinders it gives at least {}",
+                 first_pass_path, scan.first_pass_min_score);
+  }
+  CylinderScorer scorer = [&model](const float* row, int dimension) {
+    return model.Score(row, dimension);
+  };
+  if (!first_pass.empty()) {
+    scorer = FirstPassScorer(
+        [&first_pass](const float* row, int dimension) { return first_pass.Score(row, dimension); },
+        scan.first_pass_min_score, scorer);
+  }
   spdlog::info("detect: {} with calibration {}, model {}, method {}", recording, calibration_path,
                model_path, DetectMethodName(method));
 
@@ -117,10 +136,9 @@ int RunDetect(const CommandContext& context) {
   }
 
   DetectStats stats;
-  const std::vector<DetectionRow> rows = DetectInRecording(
-      recording, calibration, calibration_path, reconstruct, descriptor, scan, method,
-      [&model](const float* row, int dimension) { return model.Score(row, dimension); }, Shard(),
-      &stats, draw_preview);
+  const std::vector<DetectionRow> rows =
+      DetectInRecording(recording, calibration, calibration_path, reconstruct, descriptor, scan,
+                        method, scorer, Shard(), &stats, draw_preview);
   if (images) {
     spdlog::info("detect: preview: {} of {} frames drawn (--preview-frames {}) in {}",
                  previews_drawn, stats.frames, preview_frames, preview_dir);
@@ -146,7 +164,7 @@ const bool kRegistered =
         {"detect",
          "where the people are in every frame of a recording (detections.csv)",
          "cylhon detect --recording DIR [--model M] --out detections.csv "
-         "[--method scan|clusters|pcl-people] [--calibration FILE]\n"
+         "[--method scan|clusters|pcl-people] [--first-pass M] [--calibration FILE]\n"
          "  [--preview DIR [--preview-frames N]]\n\n"
          "Without --model, the model shipped in models/ ($CYLHON_MODELS_DIR when set, else the "
          "source\ntree's models/; written by make reproduce) for the recording's Kinect count: "
@@ -176,7 +194,11 @@ const bool kRegistered =
                "model", po::value<std::string>(),
                "libsvm model from cylhon train (.svm, or .svm.xz); default: the shipped model "
                "for the recording's Kinect count (models/spc.svm.xz for 1, models/cpc.svm.xz "
-               "for more)")("out", po::value<std::string>(), "detections.csv to write")(
+               "for more)")(
+               "first-pass", po::value<std::string>(),
+               "a cheaper model (e.g. models/first_pass/cpc.svm.xz, linear) that scores every "
+               "cylinder first; --model scores only those it gives at least [scan] "
+               "first_pass_min_score")("out", po::value<std::string>(), "detections.csv to write")(
                "method", po::value<std::string>()->default_value("scan"),
                "scan (dense cylinder scan + NMS), clusters (one cylinder per cluster) or "
                "pcl-people (PCL's people detector, no model)")(

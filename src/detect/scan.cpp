@@ -43,6 +43,10 @@ const OptionsBinding<ScanOptions>& ScanOptionsBinding() {
         .Real("pcl_min_confidence", &O::pcl_min_confidence, -1e9, 1e9,
               "--method pcl-people: a PCL person cluster whose HOG + SVM confidence is lower is "
               "no detection (PCL's unit test: -1.5; table2 chose -1.52 on train)")
+        .Real("first_pass_min_score", &O::first_pass_min_score, 0.0, 1.0,
+              "with a first-pass model (cylhon detect --first-pass, e.g. a linear SVM): the model "
+              "scores only the cells the first pass gives at least this P(human); the others are "
+              "no detection")
         .Check([](const O& options) { return options.Check(); });
     return b;
   }();
@@ -164,6 +168,16 @@ void FloorGrid::PointsWithin(const Eigen::Vector2d& centre_xy, double radius_m,
       }
     }
   }
+}
+
+CylinderScorer FirstPassScorer(CylinderScorer cheap, double min_cheap_score, CylinderScorer full,
+                               std::atomic<size_t>* full_calls) {
+  return [cheap = std::move(cheap), min_cheap_score, full = std::move(full), full_calls](
+             const float* row, int dimension) -> double {
+    if (!(cheap(row, dimension) >= min_cheap_score)) return -INFINITY;
+    if (full_calls != nullptr) full_calls->fetch_add(1, std::memory_order_relaxed);
+    return full(row, dimension);
+  };
 }
 
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> cells, double radius_m,

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,7 +27,9 @@ struct ScanOptions {
   int min_points = 100;        // a cell whose cylinder holds fewer valid points is not scored
   double min_score = 0.5;      // a cell scoring lower is no detection (P(human) or its logistic)
   double nms_radius_m = 0.4;   // a detection suppresses weaker cells within this floor distance
-  double pcl_min_confidence = -1.5;  // --method pcl-people: PCL's HOG + SVM confidence kept
+  double first_pass_min_score = 0.1;  // with a first-pass model (detect --first-pass): the full
+                                      // model scores only the cells it gives at least this
+  double pcl_min_confidence = -1.5;   // --method pcl-people: PCL's HOG + SVM confidence kept
   /// \brief Cross-field validation: "" when fine, else what is wrong naming the key(s).
   std::string Check() const;
 };
@@ -89,6 +92,13 @@ std::vector<Detection> SuppressNonMaxima(std::vector<Detection> cells, double ra
 
 /// \brief Scores one descriptor row of `dimension` floats; higher is more human.
 using CylinderScorer = std::function<double(const float* row, int dimension)>;
+
+/// \brief A first pass (issue 17: an RBF model with hundreds of support vectors is slow per cell):
+/// `cheap` scores every row, and only the rows it gives at least `min_cheap_score` go to `full`;
+/// the others score −∞ (never a detection, whatever min_score). `full_calls` (optional) counts the
+/// rows `full` scored. E.g. cheap = a linear SVM (one dot product), full = the RBF model.
+CylinderScorer FirstPassScorer(CylinderScorer cheap, double min_cheap_score, CylinderScorer full,
+                               std::atomic<size_t>* full_calls = nullptr);
 
 /// \brief What one scan did.
 struct ScanStats {

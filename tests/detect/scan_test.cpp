@@ -219,3 +219,30 @@ TEST(ScanOptions, CheckNamesTheKey) {
 
 }  // namespace
 }  // namespace cylhon
+
+namespace cylhon {
+namespace {
+
+TEST(FirstPassScorer, TheFullScorerSeesOnlyTheRowsTheCheapOnePasses) {
+  // cheap = the row's first value, full = its second: rows below 0.1 by the cheap scorer score -inf
+  // and never reach the full one.
+  std::atomic<size_t> full_calls{0};
+  int cheap_calls = 0;
+  const CylinderScorer scorer = FirstPassScorer(
+      [&cheap_calls](const float* row, int) {
+        ++cheap_calls;
+        return double(row[0]);
+      },
+      0.1, [](const float* row, int) { return double(row[1]); }, &full_calls);
+  const float passes[2] = {0.3f, 0.9f}, at_bound[2] = {0.1f, 0.2f}, fails[2] = {0.05f, 0.99f};
+  EXPECT_DOUBLE_EQ(scorer(passes, 2), double(0.9f));
+  EXPECT_DOUBLE_EQ(scorer(at_bound, 2), double(0.2f));
+  EXPECT_EQ(scorer(fails, 2), -INFINITY);
+  EXPECT_EQ(cheap_calls, 3);
+  EXPECT_EQ(full_calls.load(), 2u);
+  // A rejected cell is no detection whatever min_score.
+  EXPECT_TRUE(SuppressNonMaxima({{0, 0, scorer(fails, 2), 0, 100}}, 0.4, -1e9).empty());
+}
+
+}  // namespace
+}  // namespace cylhon
