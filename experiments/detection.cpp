@@ -392,7 +392,7 @@ void RunDetection(const ExperimentContext& context) {
                                       &full_calls)
                     : linear_scorer;
         const std::string setting =
-            cascade ? "linear >= " + Fixed(scan.first_pass_min_score, 2) + ", then rbf" : "linear";
+            cascade ? "linear >= " + Fixed(scan.first_pass_min_score, 2) + " then rbf" : "linear";
         spdlog::info("detection {}: {} with {}{}", dataset, name, linear_path,
                      cascade ? " then " + full_path : std::string());
         DetectStats stats;
