@@ -47,13 +47,7 @@ class DetectionExperiment : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir("detection_experiment");
-    std::vector<testing::LabelledScene> training;
-    const double people[][2] = {{0.5, -0.6}, {0.3, 0.4},  {0.0, -0.2}, {-0.3, 0.6}, {-0.5, -0.4},
-                                {0.6, 0.2},  {-0.1, 0.1}, {0.2, -0.8}, {-0.6, 0.0}, {0.4, 0.7}};
-    for (const auto& xy : people) {
-      const Eigen::Vector2d person(xy[0], xy[1]);
-      training.push_back({{person}, {person + Eigen::Vector2d(-0.3, xy[1] < 0 ? 1.1 : -1.1)}});
-    }
+    const std::vector<testing::LabelledScene> training = testing::OnePersonOneBoxTrainingScenes();
     const std::string labelled = dir_->File("labelled");
     testing::WriteLabelledRecording(labelled, training, testing::SceneKinects(2));
     const std::string candidates = dir_->File("train_candidates.h5");

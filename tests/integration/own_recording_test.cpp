@@ -65,13 +65,7 @@ class OwnRecording : public ::testing::Test {
     dir_ = new testing::TempDir("own_recording");
     const Calibration kinect = testing::SceneKinects(1);
     // Training: a labelled recording, one person and one box per frame at varied places.
-    std::vector<testing::LabelledScene> training;
-    const double people[][2] = {{0.5, -0.6}, {0.3, 0.4},  {0.0, -0.2}, {-0.3, 0.6}, {-0.5, -0.4},
-                                {0.6, 0.2},  {-0.1, 0.1}, {0.2, -0.8}, {-0.6, 0.0}, {0.4, 0.7}};
-    for (const auto& xy : people) {
-      const Eigen::Vector2d person(xy[0], xy[1]);
-      training.push_back({{person}, {person + Eigen::Vector2d(-0.3, xy[1] < 0 ? 1.1 : -1.1)}});
-    }
+    const std::vector<testing::LabelledScene> training = testing::OnePersonOneBoxTrainingScenes();
     const std::string labelled = dir_->File("labelled");
     testing::WriteLabelledRecording(labelled, training, kinect);
     Cylhon("reconstruct --quiet --recording " + labelled + " --out " +

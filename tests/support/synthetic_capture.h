@@ -90,6 +90,19 @@ struct LabelledScene {
   std::vector<Eigen::Vector2d> boxes_xy;
 };
 
+/// \brief The training scenes of the small-model tests: one person and one box per frame at ten
+/// varied places (the box 1.1 m beside the person, toward the room's centre line).
+inline std::vector<LabelledScene> OnePersonOneBoxTrainingScenes() {
+  const double people[][2] = {{0.5, -0.6}, {0.3, 0.4},  {0.0, -0.2}, {-0.3, 0.6}, {-0.5, -0.4},
+                              {0.6, 0.2},  {-0.1, 0.1}, {0.2, -0.8}, {-0.6, 0.0}, {0.4, 0.7}};
+  std::vector<LabelledScene> scenes;
+  for (const auto& xy : people) {
+    const Eigen::Vector2d person(xy[0], xy[1]);
+    scenes.push_back({{person}, {person + Eigen::Vector2d(-0.3, xy[1] < 0 ? 1.1 : -1.1)}});
+  }
+  return scenes;
+}
+
 /// \brief A labelled one-session PCD recording of `scenes` seen by `calibration`'s Kinects (labels:
 /// each person "human" facing 0°, each box "object").
 inline void WriteLabelledRecording(const std::string& dir, const std::vector<LabelledScene>& scenes,
