@@ -2,16 +2,18 @@
 // and the recording reader.
 #include "cpc/reconstruct.h"
 
-#include <ctime>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/parallel.h"
 #include "core/version.h"
 #include "cpc/stages.h"
 #include "io/oni.h"
@@ -19,10 +21,12 @@
 namespace cylhon {
 namespace {
 
-// Stage times are CPU time of the process (the goal is per core; wall time on a shared machine lies).
-using Clock = std::clock_t;
-Clock Now() { return std::clock(); }
-double MsSince(Clock start) { return 1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC; }
+// Stage times are wall time: a stage run on several threads takes its span (real time is the goal).
+using Clock = std::chrono::steady_clock::time_point;
+Clock Now() { return std::chrono::steady_clock::now(); }
+double MsSince(Clock start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
 
 Candidate MakeCandidate(const OrientedCloud& cloud, int view) {
   Candidate candidate;
@@ -149,10 +153,26 @@ double FrameReport::TotalMs() const {
   return back_projection_ms + normals_ms + fusion_ms + plane_removal_ms + clustering_ms;
 }
 
+void FrameReport::Add(const FrameReport& other) {
+  back_projection_ms += other.back_projection_ms;
+  normals_ms += other.normals_ms;
+  fusion_ms += other.fusion_ms;
+  plane_removal_ms += other.plane_removal_ms;
+  clustering_ms += other.clustering_ms;
+  valid_points += other.valid_points;
+  edge_normals += other.edge_normals;
+  degenerate_normals += other.degenerate_normals;
+  fused_points += other.fused_points;
+  planes_removed += other.planes_removed;
+  points_after_planes += other.points_after_planes;
+  clusters_found += other.clusters_found;
+  clusters_rejected += other.clusters_rejected;
+}
+
 std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& views,
                                              const Calibration& calibration,
                                              const ReconstructOptions& options, FrameReport* report,
-                                             OrientedCloud* remaining_out) {
+                                             OrientedCloud* remaining_out, int threads) {
   if (views.size() != calibration.kinects.size()) {
     throw Error("frame: " + std::to_string(views.size()) + " views but the calibration has " +
                 std::to_string(calibration.kinects.size()) + " Kinects");
@@ -160,27 +180,44 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
   FrameReport local_report;
   FrameReport& stats = report ? *report : local_report;
 
-  // Per-view normals in each camera frame, oriented towards that camera.
+  // Per Kinect, on its own thread: normals in the camera frame (oriented towards that camera), then
+  // eq. 4 into the world and the per-Kinect voxel grid. Clouds and counts are joined in Kinect order.
   auto start = Now();
-  std::vector<OrientedCloud> oriented(views.size());
-  for (size_t k = 0; k < views.size(); ++k) {
+  struct ViewResult {
+    OrientedCloud cloud;
+    size_t valid = 0, degenerate = 0, edge = 0;
+    double normals_ms = 0, fusion_ms = 0;
+  };
+  std::vector<ViewResult> per_view(views.size());
+  ParallelFor(views.size(), threads, [&](size_t k) {
+    ViewResult& result = per_view[k];
+    auto step = Now();
     const OrganizedView strided = Subsample(views[k], options.pixel_stride);
-    size_t valid = 0;
-    for (const auto& point : strided.points_in_camera) valid += std::isfinite(point.z()) ? 1 : 0;
-    stats.valid_points += valid;
-    oriented[k] = EstimateViewNormals(strided, static_cast<int>(k), options, &stats.degenerate_normals,
-                                      &stats.edge_normals);
-  }
-  stats.normals_ms += MsSince(start);
-
-  // eq. 4: every view into the world, voxel-downsampled per Kinect.
+    for (const auto& point : strided.points_in_camera) result.valid += std::isfinite(point.z()) ? 1 : 0;
+    result.cloud = EstimateViewNormals(strided, static_cast<int>(k), options, &result.degenerate,
+                                       &result.edge);
+    result.normals_ms = MsSince(step);
+    step = Now();
+    TransformCloud(calibration.kinects[k].world_from_kinect, &result.cloud);
+    result.cloud = VoxelDownsample(result.cloud, options.voxel_size_m);
+    result.fusion_ms = MsSince(step);
+  });
+  const double span_ms = MsSince(start);
   start = Now();
   OrientedCloud cpc;
-  for (size_t k = 0; k < views.size(); ++k) {
-    TransformCloud(calibration.kinects[k].world_from_kinect, &oriented[k]);
-    cpc.Append(VoxelDownsample(oriented[k], options.voxel_size_m));
+  double normals_ms = 0, fusion_ms = 0;
+  for (ViewResult& result : per_view) {
+    stats.valid_points += result.valid;
+    stats.degenerate_normals += result.degenerate;
+    stats.edge_normals += result.edge;
+    normals_ms += result.normals_ms;
+    fusion_ms += result.fusion_ms;
+    cpc.Append(result.cloud);
   }
-  stats.fusion_ms += MsSince(start);
+  // The span of the per-Kinect work, shared between the two stages as their thread times are.
+  const double normals_share = normals_ms + fusion_ms > 0 ? normals_ms / (normals_ms + fusion_ms) : 1;
+  stats.normals_ms += span_ms * normals_share;
+  stats.fusion_ms += span_ms * (1 - normals_share) + MsSince(start);
   stats.fused_points = cpc.size();
 
   start = Now();
@@ -192,16 +229,17 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
         EstimateFloorAlignment(cpc.points, up_guess, world_from_kinect.translation, options);
     TransformCloud(aligned_from_world, &cpc);
   }
-  const OrientedCloud remaining = RemovePlanes(cpc, options, &stats.planes_removed);
+  const OrientedCloud remaining = RemovePlanes(cpc, options, &stats.planes_removed, threads);
   stats.plane_removal_ms += MsSince(start);
   stats.points_after_planes = remaining.size();
   if (remaining_out != nullptr) *remaining_out = remaining;
 
   start = Now();
-  std::vector<FrameCandidate> candidates;
-  for (const auto& indices : EuclideanClusters(remaining.points, options)) {
-    ++stats.clusters_found;
-    const OrientedCloud cluster = remaining.Select(indices);
+  // The clusters' tests (size, planarity) on `threads` threads, kept in cluster order.
+  const std::vector<std::vector<int>> clusters = EuclideanClusters(remaining.points, options);
+  std::vector<std::optional<FrameCandidate>> kept(clusters.size());
+  ParallelFor(clusters.size(), threads, [&](size_t c) {
+    const OrientedCloud cluster = remaining.Select(clusters[c]);
     const ClusterShape shape = ShapeOf(cluster.points);
     const bool size_ok = shape.top_m >= options.min_height_m && shape.height_m <= options.max_height_m &&
                          shape.footprint_m >= options.min_footprint_m &&
@@ -211,8 +249,7 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
       spdlog::debug("cluster of {} points rejected: top {:.2f} m, height {:.2f} m, footprint {:.2f} m, "
                     "planar ratio {:.2f}, thickness {:.2f} m", cluster.size(), shape.top_m,
                     shape.height_m, shape.footprint_m, planarity.ratio, planarity.thickness_m);
-      ++stats.clusters_rejected;
-      continue;
+      return;
     }
     FrameCandidate candidate;
     candidate.cpc = MakeCandidate(cluster, -1);
@@ -224,7 +261,16 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
       if (static_cast<int>(seen.size()) < options.min_view_points) continue;
       candidate.views.push_back(MakeCandidate(cluster.Select(seen), static_cast<int>(k) + 1));
     }
-    candidates.push_back(std::move(candidate));
+    kept[c] = std::move(candidate);
+  });
+  std::vector<FrameCandidate> candidates;
+  for (auto& candidate : kept) {
+    ++stats.clusters_found;
+    if (!candidate) {
+      ++stats.clusters_rejected;
+      continue;
+    }
+    candidates.push_back(std::move(*candidate));
   }
   stats.clustering_ms += MsSince(start);
   return candidates;

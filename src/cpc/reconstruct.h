@@ -71,7 +71,8 @@ struct ReconstructOptions {
 };
 const OptionsBinding<ReconstructOptions>& ReconstructOptionsBinding();
 
-/// \brief What happened to one frame: counts and the CPU time of each stage (milliseconds).
+/// \brief What happened to one frame: counts and the wall time of each stage (milliseconds; with
+/// several threads a stage's time is its span, not the sum over threads).
 struct FrameReport {
   double back_projection_ms = 0;
   double normals_ms = 0;
@@ -87,6 +88,8 @@ struct FrameReport {
   int clusters_found = 0;
   int clusters_rejected = 0;      // planar or out of size bounds
   double TotalMs() const;
+  /// \brief Adds another frame's times and counts (totals over frames).
+  void Add(const FrameReport& other);
 };
 
 /// \brief One cluster: its CPC cloud (view = -1) and the part each Kinect saw (view = i, 1-based).
@@ -98,12 +101,14 @@ struct FrameCandidate {
 /// \brief The whole pipeline on one frame, no disk access: views[i] is Kinect i+1's organized cloud
 /// in its camera frame. Candidates come out unlabelled (label -1, empty sample_id). When
 /// `remaining` is given it receives the fused cloud after floor/wall removal, before clustering
-/// (world frame; what the dense scan of detect/scan.h works on).
+/// (world frame; what the dense scan of detect/scan.h works on). `threads`: the per-Kinect stages,
+/// the plane searches and the cluster tests run on that many threads (the result does not depend
+/// on it).
 std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& views,
                                              const Calibration& calibration,
                                              const ReconstructOptions& options,
                                              FrameReport* report = nullptr,
-                                             OrientedCloud* remaining = nullptr);
+                                             OrientedCloud* remaining = nullptr, int threads = 1);
 
 /// \brief The same from depth images (back-projected with each Kinect's intrinsics, eq. 3).
 std::vector<FrameCandidate> ReconstructDepthFrame(const std::vector<DepthImage>& depths,

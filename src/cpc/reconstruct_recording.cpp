@@ -58,14 +58,7 @@ struct FrameSink {
     }
     spdlog::debug("{}: {} candidates, {} planes, {:.1f} ms", sample_id, candidates.size(),
                   report.planes_removed, report.TotalMs());
-    totals.back_projection_ms += report.back_projection_ms;
-    totals.normals_ms += report.normals_ms;
-    totals.fusion_ms += report.fusion_ms;
-    totals.plane_removal_ms += report.plane_removal_ms;
-    totals.clustering_ms += report.clustering_ms;
-    totals.degenerate_normals += report.degenerate_normals;
-    totals.edge_normals += report.edge_normals;
-    totals.valid_points += report.valid_points;
+    totals.Add(report);
     for (auto& candidate : candidates) {
       set->candidates.push_back(std::move(candidate.cpc));
       for (auto& view : candidate.views) set->candidates.push_back(std::move(view));

@@ -3,9 +3,6 @@
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/search/octree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
@@ -13,9 +10,11 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <unordered_map>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/parallel.h"
 #include "cpc/reconstruct.h"
 #include "cpc/stages.h"
 
@@ -131,7 +130,7 @@ bool IsStructure(const std::vector<Eigen::Vector3f>& points, const std::vector<i
 }  // namespace
 
 OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions& options,
-                           int* planes_removed) {
+                           int* planes_removed, int threads) {
   const Eigen::Vector3d up_in_world = Eigen::Vector3d::UnitZ();
   // `pool` holds the points still searched; a plane that is not structure leaves the pool (so the
   // next search finds another plane) but its points stay in the cloud.
@@ -143,14 +142,17 @@ OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions&
     std::vector<Eigen::Vector3f> pool_points;
     pool_points.reserve(pool.size());
     for (int index : pool) pool_points.push_back(cloud.points[index]);
-    std::optional<PlaneFit> best;
     const std::vector<PlaneFamily> families =
         options.plane_model == PlaneModel::kAny
             ? std::vector<PlaneFamily>{PlaneFamily::kAny}
             : std::vector<PlaneFamily>{PlaneFamily::kHorizontal, PlaneFamily::kVertical};
-    for (PlaneFamily family : families) {
-      auto fit = FitPlane(pool_points, family, up_in_world, options.plane_axis_tolerance_deg,
-                          options.plane_distance_m, options);
+    std::vector<std::optional<PlaneFit>> fits(families.size());
+    ParallelFor(families.size(), threads, [&](size_t f) {
+      fits[f] = FitPlane(pool_points, families[f], up_in_world, options.plane_axis_tolerance_deg,
+                         options.plane_distance_m, options);
+    });
+    std::optional<PlaneFit> best;
+    for (auto& fit : fits) {
       if (fit && (!best || fit->inliers.size() > best->inliers.size())) best = std::move(fit);
     }
     if (!best || static_cast<int>(best->inliers.size()) < options.plane_min_points) break;
@@ -181,6 +183,108 @@ OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions&
   return cloud.Select(keep);
 }
 
+namespace {
+
+// Union-find with path halving; the root of a set is its smallest index.
+int FindRoot(std::vector<int>* parent, int i) {
+  while ((*parent)[i] != i) {
+    (*parent)[i] = (*parent)[(*parent)[i]];
+    i = (*parent)[i];
+  }
+  return i;
+}
+
+void Unite(std::vector<int>* parent, int a, int b) {
+  a = FindRoot(parent, a);
+  b = FindRoot(parent, b);
+  if (a == b) return;
+  if (a < b) std::swap(a, b);
+  (*parent)[a] = b;
+}
+
+// The connected components of "within `tolerance` of each other" — what
+// pcl::EuclideanClusterExtraction returns, in its order: each component's indices ascending, the
+// components in the order of their smallest index, then PCL's own sort by size (std::sort over the
+// reversed sequence; equal sizes keep the order that sort gives them). A point's neighbours are
+// searched in a grid of cells a little larger than the tolerance (27 cells), so no k-d tree or
+// octree is built; the distance test is PCL's octree's (float squared norm against the squared
+// tolerance in double).
+std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f>& points,
+                                               double tolerance_m) {
+  std::vector<std::vector<int>> components;
+  const int n = static_cast<int>(points.size());
+  if (n == 0) return components;
+  const double squared_tolerance = double(float(tolerance_m)) * double(float(tolerance_m));
+  const double cell_m = tolerance_m * (1 + 1e-6);
+  Eigen::Vector3f low = points.front(), high = points.front();
+  for (const auto& point : points) {
+    low = low.cwiseMin(point);
+    high = high.cwiseMax(point);
+  }
+  const auto cell_of = [&](float value, float origin) {
+    return static_cast<int>(std::floor((double(value) - double(origin)) / cell_m));
+  };
+  const int nx = cell_of(high.x(), low.x()) + 1, ny = cell_of(high.y(), low.y()) + 1,
+            nz = cell_of(high.z(), low.z()) + 1;
+  // Points sorted by cell (counting sort), so each cell's points are one range.
+  std::vector<int64_t> cell_of_point(n);
+  std::unordered_map<int64_t, std::pair<int, int>> range;  // cell -> [first, last) in `order`
+  range.reserve(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const int64_t cell = (int64_t(cell_of(points[i].z(), low.z())) * ny +
+                          cell_of(points[i].y(), low.y())) * nx + cell_of(points[i].x(), low.x());
+    cell_of_point[i] = cell;
+    ++range[cell].second;
+  }
+  int next = 0;
+  for (auto& [cell, first_last] : range) {
+    const int count = first_last.second;
+    first_last = {next, next};
+    next += count;
+  }
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[range[cell_of_point[i]].second++] = i;
+
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int i = 0; i < n; ++i) {
+    const int64_t cell = cell_of_point[i];
+    const int64_t x = cell % nx, y = (cell / nx) % ny, z = cell / (int64_t(nx) * ny);
+    for (int64_t dz = -1; dz <= 1; ++dz) {
+      if (z + dz < 0 || z + dz >= nz) continue;
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        if (y + dy < 0 || y + dy >= ny) continue;
+        for (int64_t dx = -1; dx <= 1; ++dx) {
+          if (x + dx < 0 || x + dx >= nx) continue;
+          const auto found = range.find(((z + dz) * ny + (y + dy)) * nx + (x + dx));
+          if (found == range.end()) continue;
+          for (int slot = found->second.first; slot < found->second.second; ++slot) {
+            const int j = order[slot];
+            if (j <= i) continue;  // each pair once
+            const Eigen::Vector3f d = points[j] - points[i];
+            const float squared = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
+            if (squared <= squared_tolerance) Unite(&parent, i, j);
+          }
+        }
+      }
+    }
+  }
+  std::vector<int> component_of_root(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const int root = FindRoot(&parent, i);
+    if (component_of_root[root] < 0) {
+      component_of_root[root] = static_cast<int>(components.size());
+      components.emplace_back();
+    }
+    components[component_of_root[root]].push_back(i);
+  }
+  std::sort(components.rbegin(), components.rend(),
+            [](const std::vector<int>& a, const std::vector<int>& b) { return a.size() < b.size(); });
+  return components;
+}
+
+}  // namespace
+
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
                                                 const ReconstructOptions& options) {
   std::vector<std::vector<int>> clusters;
@@ -195,23 +299,10 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   std::vector<int> voxel_of_point;
   const OrientedCloud voxels =
       VoxelDownsample(cloud, options.cluster_tolerance_m / 2, &voxel_of_point);
-  const auto voxel_cloud = ToPcl(voxels.points, 1);
-  // An octree (leaves of the tolerance) rather than FLANN's k-d tree: FLANN enters an OpenMP region
-  // on every radius search, which costs more than the search on these small clouds.
-  pcl::search::Search<pcl::PointXYZ>::Ptr tree(
-      new pcl::search::Octree<pcl::PointXYZ>(options.cluster_tolerance_m));
-  tree->setInputCloud(voxel_cloud);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
-  extraction.setClusterTolerance(options.cluster_tolerance_m);
-  extraction.setMinClusterSize(1);
-  extraction.setMaxClusterSize(std::numeric_limits<int>::max());
-  extraction.setSearchMethod(tree);
-  extraction.setInputCloud(voxel_cloud);
-  std::vector<pcl::PointIndices> found;
-  extraction.extract(found);
+  const std::vector<std::vector<int>> found = RadiusComponents(voxels.points, options.cluster_tolerance_m);
   std::vector<int> cluster_of_voxel(voxels.size(), -1);
   for (size_t c = 0; c < found.size(); ++c) {
-    for (int voxel : found[c].indices) cluster_of_voxel[voxel] = static_cast<int>(c);
+    for (int voxel : found[c]) cluster_of_voxel[voxel] = static_cast<int>(c);
   }
   std::vector<std::vector<int>> members(found.size());
   for (size_t i = 0; i < points.size(); ++i) {

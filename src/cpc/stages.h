@@ -52,9 +52,10 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
 /// \brief Removes planes (floor, walls) while the best one holds at least plane_min_points points.
 /// With floor_and_walls only structure goes: a horizontal plane within floor_max_height_m of z = 0,
 /// a vertical one spanning wall_min_width_m; other planes (furniture) stay and are searched past.
-/// At most max_planes planes are removed and max_planes kept.
+/// At most max_planes planes are removed and max_planes kept. With floor_and_walls the horizontal
+/// and the vertical search of each round run side by side when `threads` > 1 (same result).
 OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions& options,
-                           int* planes_removed = nullptr);
+                           int* planes_removed = nullptr, int threads = 1);
 
 /// \brief Euclidean clusters (pcl::EuclideanClusterExtraction) of `points`, as index lists, largest
 /// first; with merge_stacked_clusters the stacked fragments are merged (MergeStackedClusters) before

@@ -2,8 +2,11 @@
 
 #include <time.h>
 
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <optional>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -59,52 +62,103 @@ FrameResult DetectFrame(const std::string& session, int frame,
                         const CylinderScorer& scorer) {
   FrameResult result;
   result.stats.frames = 1;
-  double start = ThreadCpuSeconds();
-  OrientedCloud& remaining = result.remaining;
-  const std::vector<FrameCandidate> candidates =
-      ReconstructFrame(views, calibration, reconstruct, nullptr, &remaining);
-  result.stats.seconds_reconstruct = ThreadCpuSeconds() - start;
-  start = ThreadCpuSeconds();
-  if (method == DetectMethod::kScan) {
-    ScanStats scan_stats;
-    result.found =
-        ScanCloud(remaining.points, remaining.normals, descriptor, scan, scorer, &scan_stats);
-    result.stats.scored_cells = scan_stats.scored_cells;
-    spdlog::debug(
-        "{}/{}: {} points after floor/walls, {} of {} grid cells scored, {} points "
-        "gathered, {} detections",
-        session, frame, scan_stats.points, scan_stats.scored_cells, scan_stats.grid_cells,
-        scan_stats.points_gathered, result.found.size());
-  } else {
-    const CylHon describer(descriptor);
-    const std::vector<double> hypotheses = HypothesisAngles(descriptor);
-    std::vector<float> row(describer.dimension());
-    for (const FrameCandidate& candidate : candidates) {
-      const PreparedCloud prepared =
-          describer.Prepare(candidate.cpc.points_in_world, candidate.cpc.normals_in_world);
-      if (prepared.points_inside < descriptor.min_points) continue;
-      ++result.stats.candidates;
-      Detection detection;
-      detection.x_m = prepared.axis_xy.x();
-      detection.y_m = prepared.axis_xy.y();
-      detection.points = prepared.points_inside;
-      detection.score = -INFINITY;
-      for (double hypothesis_deg : hypotheses) {
-        describer.Describe(prepared, hypothesis_deg, row.data());
-        const double score = scorer(row.data(), describer.dimension());
-        if (score > detection.score) {
-          detection.score = score;
-          detection.facing_deg = hypothesis_deg;
-        }
-      }
-      if (detection.score >= scan.min_score) result.found.push_back(detection);
-    }
-  }
-  result.stats.seconds_score = ThreadCpuSeconds() - start;
+  const double start = ThreadCpuSeconds();
+  FrameDetectReport report;
+  result.found = DetectInFrame(views, calibration, reconstruct, descriptor, scan, method, scorer, 1,
+                               &report, &result.remaining);
+  const double seconds = ThreadCpuSeconds() - start;
+  // One thread: its CPU time split between the two halves as their wall times are.
+  const double reconstruct_ms = report.reconstruct.TotalMs();
+  const double wall_ms = reconstruct_ms + report.describe_score_ms;
+  const double share = wall_ms > 0 ? reconstruct_ms / wall_ms : 1;
+  result.stats.seconds_reconstruct = seconds * share;
+  result.stats.seconds_score = seconds * (1 - share);
+  result.stats.scored_cells = report.scored_cells;
+  result.stats.candidates = report.candidates;
+  spdlog::debug(
+      "{}/{}: {} points after floor/walls, {} cells / {} candidates scored, {} detections", session,
+      frame, report.reconstruct.points_after_planes, report.scored_cells, report.candidates,
+      result.found.size());
   return result;
 }
 
+// The clusters method: each candidate described at its centroid with every hypothesis, the best
+// hypothesis its score and facing.
+std::vector<Detection> DetectClusters(const std::vector<FrameCandidate>& candidates,
+                                      const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                      const CylinderScorer& scorer, int threads,
+                                      FrameDetectReport* report) {
+  const CylHon describer(descriptor);
+  const std::vector<double> hypotheses = HypothesisAngles(descriptor);
+  std::vector<std::optional<Detection>> scored(candidates.size());
+  ParallelFor(candidates.size(), threads, [&](size_t c) {
+    const PreparedCloud prepared =
+        describer.Prepare(candidates[c].cpc.points_in_world, candidates[c].cpc.normals_in_world);
+    if (prepared.points_inside < descriptor.min_points) return;
+    Detection detection;
+    detection.x_m = prepared.axis_xy.x();
+    detection.y_m = prepared.axis_xy.y();
+    detection.points = prepared.points_inside;
+    detection.score = -INFINITY;
+    std::vector<float> row(describer.dimension());
+    for (double hypothesis_deg : hypotheses) {
+      describer.Describe(prepared, hypothesis_deg, row.data());
+      const double score = scorer(row.data(), describer.dimension());
+      if (score > detection.score) {
+        detection.score = score;
+        detection.facing_deg = hypothesis_deg;
+      }
+    }
+    scored[c] = detection;
+  });
+  std::vector<Detection> found;
+  for (const auto& detection : scored) {
+    if (!detection) continue;
+    ++report->candidates;
+    report->rows_scored += hypotheses.size();
+    if (detection->score >= scan.min_score) found.push_back(*detection);
+  }
+  return found;
+}
+
 }  // namespace
+
+void FrameDetectReport::Add(const FrameDetectReport& other) {
+  reconstruct.Add(other.reconstruct);
+  describe_score_ms += other.describe_score_ms;
+  rows_scored += other.rows_scored;
+  candidates += other.candidates;
+  scored_cells += other.scored_cells;
+}
+
+std::vector<Detection> DetectInFrame(const std::vector<OrganizedView>& views,
+                                     const Calibration& calibration,
+                                     const ReconstructOptions& reconstruct,
+                                     const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                     DetectMethod method, const CylinderScorer& scorer, int threads,
+                                     FrameDetectReport* report, OrientedCloud* remaining) {
+  CYLHON_CHECK(method != DetectMethod::kPclPeople);
+  CYLHON_CHECK(scorer);
+  FrameDetectReport local;
+  FrameDetectReport& stats = report ? *report : local;
+  OrientedCloud local_remaining;
+  OrientedCloud& cloud = remaining ? *remaining : local_remaining;
+  const std::vector<FrameCandidate> candidates =
+      ReconstructFrame(views, calibration, reconstruct, &stats.reconstruct, &cloud, threads);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Detection> found;
+  if (method == DetectMethod::kScan) {
+    ScanStats scan_stats;
+    found = ScanCloud(cloud.points, cloud.normals, descriptor, scan, scorer, &scan_stats);
+    stats.scored_cells += scan_stats.scored_cells;
+    stats.rows_scored += scan_stats.scored_cells * size_t(descriptor.hypotheses);
+  } else {
+    found = DetectClusters(candidates, descriptor, scan, scorer, threads, &stats);
+  }
+  stats.describe_score_ms +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return found;
+}
 
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,

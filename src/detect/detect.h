@@ -71,6 +71,29 @@ struct DetectedFrame {
 };
 using DetectedFrameSink = std::function<void(const DetectedFrame& frame)>;
 
+/// \brief Where one frame's time went (wall clock, milliseconds) and what it scored.
+struct FrameDetectReport {
+  FrameReport reconstruct;       // views -> complete cloud -> floor/walls -> clusters
+  double describe_score_ms = 0;  // every hypothesis's descriptor and its score
+  size_t rows_scored = 0;        // descriptor rows given to the scorer
+  size_t candidates = 0;         // clusters: CPC candidates described
+  size_t scored_cells = 0;       // scan: floor cells described
+  void Add(const FrameDetectReport& other);
+};
+
+/// \brief The people in one frame (views[k]: Kinect k+1's organized cloud, camera frame), as
+/// DetectInRecording finds them (scan or clusters; not pcl-people). `threads` run inside the
+/// frame: the per-Kinect stages, the plane searches, the cluster tests and the candidates'
+/// descriptors and scores (`scorer` must be thread-safe); the detections do not depend on it.
+/// `remaining`, when given, receives the cloud after floor/wall removal.
+std::vector<Detection> DetectInFrame(const std::vector<OrganizedView>& views,
+                                     const Calibration& calibration,
+                                     const ReconstructOptions& reconstruct,
+                                     const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                     DetectMethod method, const CylinderScorer& scorer,
+                                     int threads = 1, FrameDetectReport* report = nullptr,
+                                     OrientedCloud* remaining = nullptr);
+
 /// \brief The people in every frame of the recording the shard owns (frames numbered across
 /// sessions). Clusters: a candidate scoring at least scan.min_score is a detection at its centroid
 /// (candidates with fewer than descriptor.min_points points inside the cylinder are not scored).

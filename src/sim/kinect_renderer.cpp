@@ -218,7 +218,7 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
 
   RTCIntersectContext context;
   alignas(64) RTCRayHit16 packet;
-  alignas(64) RTCRay16 shadow;
+  alignas(64) RTCRay16 shadow{};  // zeros in the lanes never set: Embree's asserts check every lane
   alignas(64) int valid[16];
   alignas(64) int shadow_valid[16];
   int pixel_of_lane[16];

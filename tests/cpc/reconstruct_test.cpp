@@ -63,6 +63,32 @@ TEST(Reconstruct, OnePersonInARoomGivesExactlyOneCandidateAtItsPlace) {
   }
 }
 
+TEST(Reconstruct, TwoThreadsGiveTheSameCandidatesAndCloudAsOne) {
+  const Calibration calibration = ThreeKinects();
+  std::vector<OrganizedView> views;
+  const auto depths = Render(RoomWithPerson(Eigen::Vector2d(0.3, -0.2)), calibration);
+  for (size_t k = 0; k < depths.size(); ++k) {
+    views.push_back(BackProjectDepth(depths[k], calibration.kinects[k].intrinsics, 0.4, 6.0));
+  }
+  FrameReport one_report, two_report;
+  OrientedCloud one_cloud, two_cloud;
+  const auto one = ReconstructFrame(views, calibration, ReconstructOptions(), &one_report, &one_cloud, 1);
+  const auto two = ReconstructFrame(views, calibration, ReconstructOptions(), &two_report, &two_cloud, 2);
+  ASSERT_EQ(one.size(), two.size());
+  ASSERT_FALSE(one.empty());
+  for (size_t c = 0; c < one.size(); ++c) {
+    EXPECT_EQ(one[c].cpc.points_in_world, two[c].cpc.points_in_world);
+    EXPECT_EQ(one[c].cpc.normals_in_world, two[c].cpc.normals_in_world);
+    ASSERT_EQ(one[c].views.size(), two[c].views.size());
+  }
+  EXPECT_EQ(one_cloud.points, two_cloud.points);
+  EXPECT_EQ(one_cloud.kinect, two_cloud.kinect);
+  EXPECT_EQ(one_report.fused_points, two_report.fused_points);
+  EXPECT_EQ(one_report.planes_removed, two_report.planes_removed);
+  EXPECT_EQ(one_report.clusters_found, two_report.clusters_found);
+  EXPECT_EQ(one_report.edge_normals, two_report.edge_normals);
+}
+
 TEST(Reconstruct, NormalsPointTowardsTheSensorThatSawThePoint) {
   const Calibration calibration = ThreeKinects();
   const auto candidates = ReconstructDepthFrame(

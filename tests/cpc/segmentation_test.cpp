@@ -7,6 +7,13 @@
 #include <limits>
 #include <random>
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/octree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+
 #include "cpc/stages.h"
 
 namespace cylhon {
@@ -91,6 +98,80 @@ TEST(MergeStackedClusters, JoinsNestAndDoNotCreepOutwards) {
   // Only the first fragment (centre 0.2 m + radius 0.08 m < 0.25 m + margin) joins the body.
   ASSERT_EQ(merged.size(), 4u);
   EXPECT_EQ(merged[0].size(), 539u);
+}
+
+// EuclideanClusters as it was before issue 18: PCL's EuclideanClusterExtraction with an octree on
+// the half-tolerance voxels (the reference its grid search must reproduce exactly).
+std::vector<std::vector<int>> PclEuclideanClusters(const Points& points,
+                                                   const ReconstructOptions& options) {
+  OrientedCloud cloud;
+  cloud.points = points;
+  cloud.normals.assign(points.size(), Eigen::Vector3f::UnitZ());
+  cloud.kinect.assign(points.size(), 0);
+  std::vector<int> voxel_of_point;
+  const OrientedCloud voxels =
+      VoxelDownsample(cloud, options.cluster_tolerance_m / 2, &voxel_of_point);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr voxel_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& point : voxels.points) voxel_cloud->push_back({point.x(), point.y(), point.z()});
+  pcl::search::Search<pcl::PointXYZ>::Ptr tree(
+      new pcl::search::Octree<pcl::PointXYZ>(options.cluster_tolerance_m));
+  tree->setInputCloud(voxel_cloud);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+  extraction.setClusterTolerance(options.cluster_tolerance_m);
+  extraction.setMinClusterSize(1);
+  extraction.setMaxClusterSize(std::numeric_limits<int>::max());
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(voxel_cloud);
+  std::vector<pcl::PointIndices> found;
+  extraction.extract(found);
+  std::vector<int> cluster_of_voxel(voxels.size(), -1);
+  for (size_t c = 0; c < found.size(); ++c) {
+    for (int voxel : found[c].indices) cluster_of_voxel[voxel] = static_cast<int>(c);
+  }
+  std::vector<std::vector<int>> members(found.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int voxel = voxel_of_point[i];
+    if (voxel >= 0 && cluster_of_voxel[voxel] >= 0) members[cluster_of_voxel[voxel]].push_back(int(i));
+  }
+  if (options.merge_stacked_clusters) members = MergeStackedClusters(points, std::move(members), options);
+  std::vector<std::vector<int>> clusters;
+  for (auto& indices : members) {
+    const int size = static_cast<int>(indices.size());
+    if (size >= options.cluster_min_points && size <= options.cluster_max_points) {
+      clusters.push_back(std::move(indices));
+    }
+  }
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+TEST(EuclideanClusters, TheGridSearchGivesPclsClustersInPclsOrder) {
+  // Scenes of columns and boxes at random gaps around the tolerance, some touching, plus loose
+  // points (small clusters of equal sizes test the order of ties); several tolerances.
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> place(-2.0f, 2.0f), size(0.05f, 0.6f);
+    Points points;
+    for (int part = 0; part < 8; ++part) {
+      const float x = place(rng), y = place(rng);
+      if (part % 2 == 0) {
+        AddColumn(&points, x, y, 0.5f * size(rng), 0.0f, 1.0f + size(rng), 1500, &rng);
+      } else {
+        const Eigen::Vector3f corner(x, y, 0.5f * size(rng));
+        AddBox(&points, corner, corner + Eigen::Vector3f(size(rng), size(rng), size(rng)), 800,
+               &rng);
+      }
+    }
+    for (int loose = 0; loose < 300; ++loose) points.emplace_back(place(rng), place(rng), 0.1f * place(rng) + 1);
+    ReconstructOptions options;
+    options.cluster_min_points = 1;
+    options.cluster_tolerance_m = 0.02 + 0.01 * (seed % 5);
+    options.merge_stacked_clusters = seed % 3 != 0;
+    const auto expected = PclEuclideanClusters(points, options);
+    ASSERT_GT(expected.size(), 8u);
+    EXPECT_EQ(EuclideanClusters(points, options), expected) << "seed " << seed;
+  }
 }
 
 TEST(RemovePlanes, FloorAndWallsGoFurnitureStays) {
