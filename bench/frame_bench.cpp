@@ -113,8 +113,7 @@ double MsSince(std::chrono::steady_clock::time_point start) {
 
 // Depth images to detections, `threads` threads inside the frame; counters: each stage's wall ms.
 void WholeFrame(benchmark::State& state, const BenchFrame& frame, DetectMethod method,
-                int threads) {
-  const ReconstructOptions reconstruct;
+                int threads, const ReconstructOptions& reconstruct = ReconstructOptions()) {
   const DescriptorOptions descriptor;
   const ScanOptions scan;
   const SvmModel& model = ShippedModel();
@@ -147,8 +146,11 @@ void WholeFrame(benchmark::State& state, const BenchFrame& frame, DetectMethod m
   state.counters["clustering_ms"] = total.reconstruct.clustering_ms / n;
   state.counters["describe_score_ms"] = total.describe_score_ms / n;
   state.counters["fused_points"] = double(total.reconstruct.fused_points) / n;
+  state.counters["edge_normals"] = double(total.reconstruct.edge_normals) / n;
+  state.counters["valid_points"] = double(total.reconstruct.valid_points) / n;
   state.counters["rows_scored"] = double(total.rows_scored) / n;
   state.counters["detections"] = double(detections);
+  state.counters["candidates"] = double(total.candidates) / n;
   state.counters["people"] = frame.people;
 }
 
@@ -164,6 +166,19 @@ void BM_WholeFrameCrowd_1thread(benchmark::State& state) {
 void BM_WholeFrameCrowd_2threads(benchmark::State& state) {
   WholeFrame(state, Crowd(), DetectMethod::kClusters, 2);
 }
+// The same with configs/realtime.ini (RANSAC searched on at most 1000 points instead of 5000).
+const ReconstructOptions& Realtime() {
+  static const ReconstructOptions options = ReconstructOptionsBinding().Parse(
+      Config::Load(std::string(CYLHON_DATA_DIR) + "/../configs/realtime.ini"));
+  return options;
+}
+void BM_WholeFrameRealtime_1thread(benchmark::State& state) {
+  WholeFrame(state, Scenes(), DetectMethod::kClusters, 1, Realtime());
+}
+void BM_WholeFrameRealtime_2threads(benchmark::State& state) {
+  WholeFrame(state, Scenes(), DetectMethod::kClusters, 2, Realtime());
+}
+
 // The dense scan (detect --method scan) on the same frames, the RBF model on every cylinder.
 void BM_WholeFrameScan_2threads(benchmark::State& state) {
   WholeFrame(state, Scenes(), DetectMethod::kScan, 2);
@@ -196,6 +211,8 @@ void BM_PCLPeopleCrowd_OneView(benchmark::State& state) { PclPeopleOneView(state
 BENCHMARK(BM_WholeFrame_1thread)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_WholeFrame_2threads)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PCLPeople_OneView)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WholeFrameRealtime_1thread)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WholeFrameRealtime_2threads)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_WholeFrameCrowd_1thread)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_WholeFrameCrowd_2threads)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PCLPeopleCrowd_OneView)->Unit(benchmark::kMillisecond)->UseRealTime();
