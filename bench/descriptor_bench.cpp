@@ -1,7 +1,7 @@
 // The descriptor's cost on one human-like 20,000-point candidate with normals (issue 5), beside the
 // PCL global descriptors a user would otherwise pick (ESF, VFH with the given normals) and the cost
 // of the normals themselves (PCL NormalEstimation, kNN). Goal: 4 hypotheses <= 1 ms and faster than
-// ESF.
+// ESF (issue 5); issue 18: <= 0.5 ms.
 //
 //   ninja -C build descriptor_bench && build/descriptor_bench
 #include <benchmark/benchmark.h>
@@ -84,7 +84,9 @@ const HumanCloud& Human() {
   return cloud;
 }
 
-void CylHonHypotheses(benchmark::State& state, int hypotheses) {
+// Per candidate: cylinder coordinates once, then every hypothesis in one pass (DescribeAll, as the
+// callers do) or, with `each`, one Describe call per hypothesis (the same rows, bit for bit).
+void CylHonHypotheses(benchmark::State& state, int hypotheses, bool each = false) {
   DescriptorOptions options;  // Table 1
   options.hypotheses = hypotheses;
   const CylHon describer(options);
@@ -92,10 +94,13 @@ void CylHonHypotheses(benchmark::State& state, int hypotheses) {
   std::vector<float> rows(angles_deg.size() * describer.dimension());
   PreparedCloud cloud;  // reused across candidates, as DescribeCandidates does
   for (auto _ : state) {
-    // Per candidate: cylinder coordinates once, then one cheap pass per hypothesis.
     describer.Prepare(Human().points_in_world, Human().normals_in_world, &cloud);
-    for (size_t k = 0; k < angles_deg.size(); ++k) {
-      describer.Describe(cloud, angles_deg[k], rows.data() + k * describer.dimension());
+    if (each) {
+      for (size_t k = 0; k < angles_deg.size(); ++k) {
+        describer.Describe(cloud, angles_deg[k], rows.data() + k * describer.dimension());
+      }
+    } else {
+      describer.DescribeAll(cloud, angles_deg, rows.data());
     }
     benchmark::DoNotOptimize(rows.data());
     benchmark::ClobberMemory();
@@ -104,8 +109,20 @@ void CylHonHypotheses(benchmark::State& state, int hypotheses) {
   state.counters["rows"] = static_cast<double>(angles_deg.size());
 }
 
+// Prepare alone (the per-cloud part of the above).
+void BM_CylHON_Prepare(benchmark::State& state) {
+  const CylHon describer{DescriptorOptions()};
+  PreparedCloud cloud;
+  for (auto _ : state) {
+    describer.Prepare(Human().points_in_world, Human().normals_in_world, &cloud);
+    benchmark::DoNotOptimize(cloud.world_sector.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 void BM_CylHON_1hyp(benchmark::State& state) { CylHonHypotheses(state, 1); }
 void BM_CylHON_4hyp(benchmark::State& state) { CylHonHypotheses(state, 4); }
+void BM_CylHON_4hyp_DescribeEach(benchmark::State& state) { CylHonHypotheses(state, 4, true); }
 
 // The plain implementation, for the same hypotheses (Arg = 1 or 4).
 void BM_CylHON_Reference(benchmark::State& state) {
@@ -176,8 +193,10 @@ void BM_PCL_NormalEstimation_kNN10(benchmark::State& state) {
   }
 }
 
+BENCHMARK(BM_CylHON_Prepare)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CylHON_1hyp)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CylHON_4hyp)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CylHON_4hyp_DescribeEach)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CylHON_Reference)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PCL_ESF)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PCL_VFH)->Unit(benchmark::kMicrosecond);

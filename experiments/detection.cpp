@@ -377,17 +377,20 @@ void RunDetection(const ExperimentContext& context) {
       CheckLayout(full_path, setup.descriptor);
       const SvmModel linear = SvmModel::Load(linear_path);
       const SvmModel full = SvmModel::Load(full_path);
-      const CylinderScorer linear_scorer = [&linear](const float* row, int dimension) {
-        return linear.Score(row, dimension);
+      // Batches (SvmModel::Scores): the RBF model's rows of several cells are one matrix product.
+      const CylinderBatchScorer linear_scorer = [&linear](const float* rows, int count,
+                                                          int dimension, double* scores) {
+        linear.Scores(rows, count, dimension, scores);
       };
-      const CylinderScorer full_scorer = [&full](const float* row, int dimension) {
-        return full.Score(row, dimension);
+      const CylinderBatchScorer full_scorer = [&full](const float* rows, int count, int dimension,
+                                                      double* scores) {
+        full.Scores(rows, count, dimension, scores);
       };
       for (const std::string name : {"scan-linear", "scan-cascade"}) {
         if (!wants(name)) continue;
         std::atomic<size_t> full_calls{0};
         const bool cascade = name == std::string("scan-cascade");
-        const CylinderScorer scorer =
+        const CylinderBatchScorer scorer =
             cascade ? FirstPassScorer(linear_scorer, scan.first_pass_min_score, full_scorer,
                                       &full_calls)
                     : linear_scorer;
@@ -417,8 +420,9 @@ void RunDetection(const ExperimentContext& context) {
       const std::string model_path = ModelPath(options, info.kinect_count);
       CheckLayout(model_path, setup.descriptor);
       const SvmModel model = SvmModel::Load(model_path);
-      const CylinderScorer scorer = [&model](const float* row, int dimension) {
-        return model.Score(row, dimension);
+      const CylinderBatchScorer scorer = [&model](const float* rows, int count, int dimension,
+                                                  double* scores) {
+        model.Scores(rows, count, dimension, scores);
       };
       for (const DetectMethod method : {DetectMethod::kScan, DetectMethod::kClusters}) {
         const std::string name = DetectMethodName(method);

@@ -13,10 +13,29 @@ namespace cylhon {
 
 std::vector<double> ScoreRows(const SvmModel& model, const DescriptorSet& set, int threads) {
   std::vector<double> scores(set.rows(), NAN);
+  // Chunks of kChunkRows consecutive rows, each chunk's scored rows one SvmModel::Scores batch (an
+  // RBF model's matrix product); the chunks are fixed by row index, so the batches and hence the
+  // scores do not depend on the thread count.
+  constexpr size_t kChunkRows = 64;
+  const size_t chunks = (set.rows() + kChunkRows - 1) / kChunkRows;
+  const size_t dimension = size_t(std::max(set.dimension, 0));
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t row = next++; row < set.rows(); row = next++) {
-      if (set.true_front[row] == 0) scores[row] = model.Score(set.Row(row), set.dimension);
+    std::vector<float> rows;
+    std::vector<size_t> which;
+    std::vector<double> batch;
+    for (size_t chunk = next++; chunk < chunks; chunk = next++) {
+      rows.clear();
+      which.clear();
+      const size_t end = std::min(set.rows(), (chunk + 1) * kChunkRows);
+      for (size_t row = chunk * kChunkRows; row < end; ++row) {
+        if (set.true_front[row] != 0) continue;
+        which.push_back(row);
+        rows.insert(rows.end(), set.Row(row), set.Row(row) + dimension);
+      }
+      batch.resize(which.size());
+      model.Scores(rows.data(), static_cast<int>(which.size()), set.dimension, batch.data());
+      for (size_t i = 0; i < which.size(); ++i) scores[which[i]] = batch[i];
     }
   };
   std::vector<std::thread> workers;

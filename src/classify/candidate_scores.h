@@ -25,8 +25,9 @@ struct CandidateScore {
   int hypotheses = 0;               // N, hypothesis rows seen
 };
 
-/// \brief The model's score (SvmModel::Score) of every row with true_front == 0; NaN on true-front
-/// rows (they only train). Runs `threads` rows at once; the result does not depend on it.
+/// \brief The model's score (SvmModel::Scores, 64 consecutive rows a batch) of every row with
+/// true_front == 0; NaN on true-front rows (they only train). Runs `threads` batches at once; the
+/// result does not depend on it.
 std::vector<double> ScoreRows(const SvmModel& model, const DescriptorSet& set, int threads = 1);
 
 /// \brief Groups hypothesis rows (true_front == 0) by (candidate, view), in order of first

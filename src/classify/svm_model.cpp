@@ -3,6 +3,8 @@
 #include <svm.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -37,6 +39,39 @@ void AppendNodes(const float* row, int dimension, std::vector<svm_node>* nodes) 
 }  // namespace
 
 double LibsvmValue(float value) {
+  // printf's %.8g rounds |value| to 8 significant digits m · 10^-k (m in [1e7, 1e8], round half
+  // to even) and strtod returns the double nearest that decimal. Both steps exactly, without the
+  // ~0.2 µs of a printf and a strtod per value (a descriptor row has ~1000 non-zero values): for
+  // 0 <= k <= 22 (values from 1e-15 to 1e7, every descriptor value) 10^k is exact in double, so
+  // t = |value| · 10^k is the exact product within half an ulp, and unless t is that close to a
+  // half-integer (or to 1e7, 1e8, where the digit count changes) its rounding is the exact
+  // product's; then m / 10^k, one correctly rounded division of exact operands, is strtod's
+  // nearest double. Anything else (ties, other magnitudes, non-finite values) goes to printf.
+  static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                       1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                       1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  if (value == 0.0f) return static_cast<double>(value);  // "0" or "-0"
+  const double x = std::abs(static_cast<double>(value));
+  if (x >= 1e-15 && x < 1e7) {
+    int k = 7 - static_cast<int>(std::floor(std::log10(x)));
+    for (int attempt = 0; attempt < 2 && k >= 0 && k <= 22; ++attempt) {
+      const double t = x * kPowers[k];
+      if (t < 1e7) {
+        ++k;
+        continue;
+      }
+      if (t >= 1e8) {
+        --k;
+        continue;
+      }
+      const double below = std::floor(t);
+      const double from_half = std::abs(t - below - 0.5);
+      if (from_half <= t * 0x1p-51 || t - 1e7 <= 1e-6) break;  // too close to call: printf
+      const double m = t - below > 0.5 ? below + 1 : below;
+      const double rounded = m / kPowers[k];
+      return value < 0 ? -rounded : rounded;
+    }
+  }
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.8g", static_cast<double>(value));
   return std::strtod(buffer, nullptr);
@@ -67,6 +102,15 @@ struct SvmModel::Impl {
   // A linear kernel's support vectors collapse to one weight vector: decision = w·x − rho, one
   // dot product per row instead of one per support vector.
   std::vector<double> linear_w;  // empty: not a linear model
+  // An RBF kernel's support vectors as one dense row-major matrix (l × the largest feature index),
+  // with their squared norms and coefficients: decision = Σ coef_i exp(−γ |s_i − x|²) − rho, with
+  // |s_i − x|² = |s_i|² + |x|² − 2 s_i·x and every s_i·x of many rows one matrix product. double,
+  // not float: the support vectors are the 8-significant-digit values libsvm saved (not floats),
+  // and float's 1e-7 relative rounding of s·x would move the decision value by ~1e-6, where double
+  // stays within ~1e-13 of libsvm's own sum of squared differences. Empty: not an RBF model.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rbf_sv;
+  Eigen::VectorXd rbf_sv_squared;
+  Eigen::VectorXd rbf_coef;
 
   void CollapseLinear() {
     linear_w.clear();
@@ -80,8 +124,94 @@ struct SvmModel::Impl {
       for (const svm_node* node = model->SV[sv]; node->index != -1; ++node)
         linear_w[static_cast<size_t>(node->index)] += model->sv_coef[0][sv] * node->value;
   }
+  void DensifyRbf() {
+    rbf_sv.resize(0, 0);
+    rbf_sv_squared.resize(0);
+    rbf_coef.resize(0);
+    if (model->param.kernel_type != RBF) return;
+    int dimension = 0;
+    for (int sv = 0; sv < model->l; ++sv)
+      for (const svm_node* node = model->SV[sv]; node->index != -1; ++node)
+        dimension = std::max(dimension, node->index);
+    rbf_sv.setZero(model->l, dimension);
+    rbf_sv_squared.resize(model->l);
+    rbf_coef.resize(model->l);
+    for (int sv = 0; sv < model->l; ++sv) {
+      double squared = 0.0;
+      for (const svm_node* node = model->SV[sv]; node->index != -1; ++node) {
+        rbf_sv(sv, node->index - 1) = node->value;
+        squared += node->value * node->value;
+      }
+      rbf_sv_squared[sv] = squared;
+      rbf_coef[sv] = model->sv_coef[0][sv];
+    }
+  }
+  // libsvm's decision values (positive for its first label) of `count` rows with the dense support
+  // vectors: the value libsvm's svm_predict_values computes, to rounding.
+  void RbfFirstLabelDecisions(const float* rows, int count, int dimension, double* out) const {
+    const int used = std::min<int>(dimension, static_cast<int>(rbf_sv.cols()));
+    // The rows as libsvm sees them (LibsvmValue), transposed: column r is row r.
+    thread_local Eigen::MatrixXd x;
+    thread_local Eigen::VectorXd x_squared;
+    thread_local Eigen::MatrixXd dots;
+    x.resize(used, count);
+    x_squared.resize(count);
+    for (int r = 0; r < count; ++r) {
+      const float* row = rows + static_cast<size_t>(r) * dimension;
+      double* column = x.col(r).data();
+      double squared = 0.0;
+      for (int d = 0; d < dimension; ++d) {
+        const double value = row[d] != 0.0f ? LibsvmValue(row[d]) : 0.0;
+        if (d < used) column[d] = value;
+        squared += value * value;
+      }
+      x_squared[r] = squared;
+    }
+    dots.noalias() = rbf_sv.leftCols(used) * x;  // l × count
+    const double gamma = model->param.gamma;
+    const int l = static_cast<int>(rbf_sv.rows());
+    for (int r = 0; r < count; ++r) {
+      const double* dot = dots.col(r).data();
+      double sum = 0.0;
+      for (int sv = 0; sv < l; ++sv) {
+        // libsvm sums squared differences, never negative; the expansion can round below 0.
+        const double distance_squared =
+            std::max(0.0, rbf_sv_squared[sv] + x_squared[r] - 2.0 * dot[sv]);
+        sum += rbf_coef[sv] * std::exp(-gamma * distance_squared);
+      }
+      out[r] = sum - model->rho[0];
+    }
+  }
+  // libsvm's decision values of `count` rows.
+  void FirstLabelDecisions(const float* rows, int count, int dimension, double* out) const {
+    if (rbf_sv.rows() > 0) {
+      // At most kRbfBatch rows per product: the scratch stays bounded for any count.
+      constexpr int kRbfBatch = 256;
+      for (int first = 0; first < count; first += kRbfBatch) {
+        RbfFirstLabelDecisions(rows + static_cast<size_t>(first) * dimension,
+                               std::min(kRbfBatch, count - first), dimension, out + first);
+      }
+      return;
+    }
+    for (int r = 0; r < count; ++r)
+      out[r] = FirstLabelDecision(rows + static_cast<size_t>(r) * dimension, dimension);
+  }
+  // Two-class probability of libsvm's first label from its decision value: Platt's sigmoid
+  // (sigmoid_predict), clamped to [1e-7, 1 − 1e-7]; with two classes the pairwise coupling of
+  // svm_predict_probability returns it unchanged.
+  double FirstLabelProbability(double decision) const {
+    const double f_ab = decision * model->probA[0] + model->probB[0];
+    const double first =
+        f_ab >= 0 ? std::exp(-f_ab) / (1.0 + std::exp(-f_ab)) : 1.0 / (1.0 + std::exp(f_ab));
+    return std::min(std::max(first, 1e-7), 1 - 1e-7);
+  }
   // libsvm's decision value (positive for its first label) of a row.
   double FirstLabelDecision(const float* row, int dimension) const {
+    if (rbf_sv.rows() > 0) {
+      double decision = 0.0;
+      RbfFirstLabelDecisions(row, 1, dimension, &decision);
+      return decision;
+    }
     if (!linear_w.empty()) {
       double sum = 0.0;
       const int end = std::min<int>(dimension, static_cast<int>(linear_w.size()) - 1);
@@ -180,6 +310,7 @@ SvmModel SvmModel::Train(const DescriptorSet& set, const std::vector<size_t>& ro
   impl->model = svm_train(&problem, &parameter);
   impl->FindHumanIndex("trained model");
   impl->CollapseLinear();
+  impl->DensifyRbf();
   SvmModel model;
   model.impl_ = std::move(impl);
   return model;
@@ -246,6 +377,7 @@ SvmModel SvmModel::Load(const std::string& path) {
   if (impl->model == nullptr) throw Error(path + ": not a libsvm model file");
   impl->FindHumanIndex(path);
   impl->CollapseLinear();
+  impl->DensifyRbf();
   SvmModel model;
   model.impl_ = std::move(impl);
   return model;
@@ -302,14 +434,8 @@ double SvmModel::LibsvmDecisionValue(const float* row, int dimension) const {
 double SvmModel::HumanProbability(const float* row, int dimension) const {
   CYLHON_CHECK(impl_ != nullptr);
   CYLHON_CHECK(has_probability());
-  if (!impl_->linear_w.empty()) {
-    // libsvm's two-class probability: Platt's sigmoid of the decision value (sigmoid_predict),
-    // clamped to [1e-7, 1 − 1e-7]; with two classes the pairwise coupling returns it unchanged.
-    const double f_ab =
-        impl_->FirstLabelDecision(row, dimension) * impl_->model->probA[0] + impl_->model->probB[0];
-    double first =
-        f_ab >= 0 ? std::exp(-f_ab) / (1.0 + std::exp(-f_ab)) : 1.0 / (1.0 + std::exp(f_ab));
-    first = std::min(std::max(first, 1e-7), 1 - 1e-7);
+  if (!impl_->linear_w.empty() || impl_->rbf_sv.rows() > 0) {
+    const double first = impl_->FirstLabelProbability(impl_->FirstLabelDecision(row, dimension));
     return impl_->human_index == 0 ? first : 1.0 - first;
   }
   return LibsvmHumanProbability(row, dimension);
@@ -329,6 +455,35 @@ double SvmModel::LibsvmHumanProbability(const float* row, int dimension) const {
 double SvmModel::Score(const float* row, int dimension) const {
   if (has_probability()) return HumanProbability(row, dimension);
   return 1.0 / (1.0 + std::exp(-DecisionValue(row, dimension)));
+}
+
+void SvmModel::DecisionValues(const float* rows, int count, int dimension, double* out) const {
+  CYLHON_CHECK(impl_ != nullptr);
+  CYLHON_CHECK(count >= 0);
+  impl_->FirstLabelDecisions(rows, count, dimension, out);
+  if (impl_->human_index != 0)
+    for (int r = 0; r < count; ++r) out[r] = -out[r];
+}
+
+void SvmModel::Scores(const float* rows, int count, int dimension, double* out) const {
+  CYLHON_CHECK(impl_ != nullptr);
+  CYLHON_CHECK(count >= 0);
+  const bool probability = has_probability();
+  if (probability && impl_->linear_w.empty() && impl_->rbf_sv.rows() == 0) {
+    for (int r = 0; r < count; ++r)  // no fast path: libsvm's own, row by row
+      out[r] = LibsvmHumanProbability(rows + static_cast<size_t>(r) * dimension, dimension);
+    return;
+  }
+  impl_->FirstLabelDecisions(rows, count, dimension, out);  // as Score, from the same values
+  for (int r = 0; r < count; ++r) {
+    if (probability) {
+      const double first = impl_->FirstLabelProbability(out[r]);
+      out[r] = impl_->human_index == 0 ? first : 1.0 - first;
+    } else {
+      const double decision = impl_->human_index == 0 ? out[r] : -out[r];
+      out[r] = 1.0 / (1.0 + std::exp(-decision));
+    }
+  }
 }
 
 void WriteLibsvmData(const std::string& path, const DescriptorSet& set,

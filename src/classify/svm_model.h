@@ -57,9 +57,15 @@ class SvmModel {
   /// descriptors of a smaller dimension cannot be what the model was trained on.
   int max_feature_index() const;
   /// \brief The decision value of one descriptor row; > 0 means human. A linear model computes it
-  /// as one dot product with its support vectors collapsed into a weight vector (the same value as
-  /// libsvm's to rounding: LibsvmDecisionValue).
+  /// as one dot product with its support vectors collapsed into a weight vector, an RBF model from
+  /// its support vectors held as one dense matrix (DecisionValues); both are libsvm's value to
+  /// rounding (LibsvmDecisionValue).
   double DecisionValue(const float* row, int dimension) const;
+  /// \brief DecisionValue of `count` rows of `dimension` floats each (rows[r · dimension ..]) into
+  /// out[0 .. count). For an RBF model the rows are one matrix product with the support vectors,
+  /// K = S · Xᵀ, then exp(−γ (|s|² + |x|² − 2 s·x)): scoring a candidate's hypotheses or a frame's
+  /// cells together reads the support vectors once instead of once per row.
+  void DecisionValues(const float* rows, int count, int dimension, double* out) const;
   /// \brief libsvm's own evaluation (svm_predict_values), the reference of the linear fast path.
   double LibsvmDecisionValue(const float* row, int dimension) const;
   /// \brief P(human) of one descriptor row (libsvm -b 1); needs has_probability().
@@ -69,6 +75,9 @@ class SvmModel {
   /// \brief P(human) when the model has a probability model, else the decision value mapped through
   /// a logistic (so 0.5 is still the decision boundary).
   double Score(const float* row, int dimension) const;
+  /// \brief Score of `count` rows (laid out as for DecisionValues) into out[0 .. count), with the
+  /// same batched evaluation.
+  void Scores(const float* rows, int count, int dimension, double* out) const;
 
  private:
   struct Impl;

@@ -137,8 +137,16 @@ GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>&
         }
       }
       const SvmModel model = SvmModel::Train(set, train_rows, params, seed);
+      // The fold's held-out rows as one batch (an RBF model's matrix product, SvmModel).
+      std::vector<float> held_out_rows;
+      held_out_rows.reserve(test_items.size() * size_t(set.dimension));
       for (size_t i : test_items)
-        held_out_values[i] = model.DecisionValue(set.Row(rows[i]), set.dimension);
+        held_out_rows.insert(held_out_rows.end(), set.Row(rows[i]),
+                             set.Row(rows[i]) + set.dimension);
+      std::vector<double> values(test_items.size());
+      model.DecisionValues(held_out_rows.data(), static_cast<int>(test_items.size()),
+                           set.dimension, values.data());
+      for (size_t k = 0; k < test_items.size(); ++k) held_out_values[test_items[k]] = values[k];
     }
     point->criterion = options.criterion == GridCriterion::kAuc
                            ? RankAuc(held_out_values, is_human)

@@ -99,12 +99,17 @@ int RunDetect(const CommandContext& context) {
     spdlog::info("detect: first pass {}: the model scores the cylinders it gives at least {}",
                  first_pass_path, scan.first_pass_min_score);
   }
-  CylinderScorer scorer = [&model](const float* row, int dimension) {
-    return model.Score(row, dimension);
+  // Batches (SvmModel::Scores): an RBF model scores several rows as one matrix product.
+  CylinderBatchScorer scorer = [&model](const float* rows, int count, int dimension,
+                                        double* scores) {
+    model.Scores(rows, count, dimension, scores);
   };
   if (!first_pass.empty()) {
     scorer = FirstPassScorer(
-        [&first_pass](const float* row, int dimension) { return first_pass.Score(row, dimension); },
+        CylinderBatchScorer([&first_pass](const float* rows, int count, int dimension,
+                                          double* scores) {
+          first_pass.Scores(rows, count, dimension, scores);
+        }),
         scan.first_pass_min_score, scorer);
   }
   spdlog::info("detect: {} with calibration {}, model {}, method {}", recording, calibration_path,

@@ -98,8 +98,8 @@ DescriptorSet DescribeCandidates(const CandidateSet& set, const DescriptorOption
     if (add_true_front) rows_deg.push_back(candidate.frontal_deg);
     const size_t first = out.descriptors.size();
     out.descriptors.resize(first + rows_deg.size() * row_floats);
+    describer.DescribeAll(cloud, rows_deg, out.descriptors.data() + first);
     for (size_t k = 0; k < rows_deg.size(); ++k) {
-      describer.Describe(cloud, rows_deg[k], out.descriptors.data() + first + k * row_floats);
       AddRow(candidate, index, rows_deg[k], add_true_front && k + 1 == rows_deg.size(), &out);
     }
     ++s.described;

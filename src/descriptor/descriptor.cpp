@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/error.h"
 
@@ -30,6 +35,82 @@ inline double Atan2Inline(double y, double x) {
   angle = x < 0 ? M_PI - angle : angle;
   return y < 0 ? -angle : angle;
 }
+
+// Prepare's per-point ring, section and world sector (in sector units, [0, azimuth_cuts)) of two
+// points at once: with SSE2 the same double operations as Atan2Inline and the former scalar loop,
+// lane by lane (selects as and/andnot/or masks), so the same bits.
+struct CylinderCoordinates {
+  double sectors, sectors_per_rad, rings_per_m, rings_per_m2, sections_per_m;
+  bool equal_area_rings;
+  int radial_cuts, axial_cuts, azimuth_cuts;
+
+  void Pair(const double* dx, const double* dy, const double* radius_squared, const double* z,
+            int32_t* radial, int32_t* axial, double* sector) const {
+#if defined(__SSE2__)
+    const auto select = [](__m128d mask, __m128d if_true, __m128d if_false) {
+      return _mm_or_pd(_mm_and_pd(mask, if_true), _mm_andnot_pd(mask, if_false));
+    };
+    const auto min_int = [](__m128i a, __m128i b) {
+      const __m128i a_bigger = _mm_cmpgt_epi32(a, b);
+      return _mm_or_si128(_mm_and_si128(a_bigger, b), _mm_andnot_si128(a_bigger, a));
+    };
+    const __m128d sign = _mm_set1_pd(-0.0);
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d r2 = _mm_loadu_pd(radius_squared);
+    const __m128d ring = equal_area_rings ? _mm_mul_pd(r2, _mm_set1_pd(rings_per_m2))
+                                          : _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(rings_per_m));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(radial),
+                     min_int(_mm_cvttpd_epi32(ring), _mm_set1_epi32(radial_cuts - 1)));
+    const __m128d section = _mm_mul_pd(_mm_loadu_pd(z), _mm_set1_pd(sections_per_m));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(axial),
+                     min_int(_mm_cvttpd_epi32(section), _mm_set1_epi32(axial_cuts - 1)));
+    // Atan2Inline(dy, dx).
+    const __m128d x = _mm_loadu_pd(dx), y = _mm_loadu_pd(dy);
+    const __m128d ax = _mm_andnot_pd(sign, x), ay = _mm_andnot_pd(sign, y);
+    const __m128d swap = _mm_cmpgt_pd(ay, ax);
+    const __m128d num = select(swap, ax, ay), den = select(swap, ay, ax);
+    const __m128d origin = _mm_cmpeq_pd(den, zero);
+    const __m128d big = _mm_cmpgt_pd(num, _mm_mul_pd(_mm_set1_pd(0.41421356237309503), den));
+    const __m128d u = _mm_div_pd(select(big, _mm_sub_pd(num, den), num),
+                                 select(big, _mm_add_pd(num, den), den));
+    const __m128d v = _mm_mul_pd(_mm_xor_pd(u, sign), u);
+    const __m128d v2 = _mm_mul_pd(v, v), v4 = _mm_mul_pd(v2, v2), v8 = _mm_mul_pd(v4, v4);
+    const auto term = [&](double a, double b) {
+      return _mm_add_pd(_mm_set1_pd(a), _mm_mul_pd(v, _mm_set1_pd(b)));
+    };
+    const __m128d p01 = term(1.0, 1.0 / 3), p23 = term(1.0 / 5, 1.0 / 7);
+    const __m128d p45 = term(1.0 / 9, 1.0 / 11), p67 = term(1.0 / 13, 1.0 / 15);
+    const __m128d p89 = term(1.0 / 17, 1.0 / 19);
+    const __m128d series =
+        _mm_add_pd(_mm_add_pd(_mm_add_pd(p01, _mm_mul_pd(v2, p23)),
+                              _mm_mul_pd(v4, _mm_add_pd(p45, _mm_mul_pd(v2, p67)))),
+                   _mm_mul_pd(v8, p89));
+    __m128d angle =
+        _mm_add_pd(_mm_mul_pd(u, series), select(big, _mm_set1_pd(M_PI / 4), zero));
+    angle = select(swap, _mm_sub_pd(_mm_set1_pd(M_PI / 2), angle), angle);
+    angle = select(_mm_cmplt_pd(x, zero), _mm_sub_pd(_mm_set1_pd(M_PI), angle), angle);
+    angle = select(_mm_cmplt_pd(y, zero), _mm_xor_pd(angle, sign), angle);
+    angle = select(origin, zero, angle);
+    // The sector position, wrapped into [0, sectors) as the scalar code did.
+    const __m128d cuts = _mm_set1_pd(sectors);
+    __m128d position = _mm_mul_pd(angle, _mm_set1_pd(sectors_per_rad));
+    position = select(_mm_cmplt_pd(position, zero), _mm_add_pd(position, cuts), position);
+    position = select(_mm_cmpge_pd(position, cuts), _mm_sub_pd(position, cuts), position);
+    _mm_storeu_pd(sector, position);
+#else
+    for (int j = 0; j < 2; ++j) {
+      const double ring = equal_area_rings ? radius_squared[j] * rings_per_m2
+                                           : std::sqrt(radius_squared[j]) * rings_per_m;
+      radial[j] = std::min(static_cast<int>(ring), radial_cuts - 1);
+      axial[j] = std::min(static_cast<int>(z[j] * sections_per_m), axial_cuts - 1);
+      double position = Atan2Inline(dy[j], dx[j]) * sectors_per_rad;  // [-A/2, A/2]
+      if (position < 0) position += sectors;
+      if (position >= sectors) position -= sectors;
+      sector[j] = position;
+    }
+#endif
+  }
+};
 
 }  // namespace
 
@@ -149,6 +230,33 @@ CylHon::CylHon(const DescriptorOptions& options)
   CYLHON_CHECK(options.Check().empty());
   dimension_ = options.dimension();
   CYLHON_CHECK(dimension_ == grid_.blocks() * polyhedron_.faces());
+  // The histograms' bin layout (AccumulateAllBlocks): when every face has its exact antipode, one
+  // face of each pair in groups of 4, then the antipodes in the same slots; else the faces in order.
+  const int faces = polyhedron_.faces();
+  std::vector<int> antipode(faces, -1);
+  for (int f = 0; f < faces; ++f)
+    for (int g = 0; g < faces; ++g)
+      if (g != f && polyhedron_.face_normals[g] == -polyhedron_.face_normals[f]) antipode[f] = g;
+  paired_ = std::count(antipode.begin(), antipode.end(), -1) == 0;
+  bin_of_face_.assign(faces, -1);
+  group_faces_.clear();
+  if (paired_) {
+    for (int f = 0; f < faces; ++f)
+      if (f < antipode[f]) group_faces_.push_back(f);
+    groups_ = (static_cast<int>(group_faces_.size()) + 3) / 4;
+    for (size_t slot = 0; slot < group_faces_.size(); ++slot) {
+      bin_of_face_[group_faces_[slot]] = static_cast<int>(slot);
+      bin_of_face_[antipode[group_faces_[slot]]] = 4 * groups_ + static_cast<int>(slot);
+    }
+    bins_per_block_ = 8 * groups_;
+  } else {
+    for (int f = 0; f < faces; ++f) {
+      group_faces_.push_back(f);
+      bin_of_face_[f] = f;
+    }
+    groups_ = (faces + 3) / 4;
+    bins_per_block_ = 4 * groups_;
+  }
 }
 
 PreparedCloud CylHon::Prepare(const std::vector<Eigen::Vector3f>& points_in_world,
@@ -185,6 +293,15 @@ void CylHon::PrepareAt(const std::vector<Eigen::Vector3f>& points_in_world,
   const double rings_per_m = grid_.radial_cuts / grid_.radius_m;
   const double rings_per_m2 = grid_.radial_cuts / outer_squared;
   const double sections_per_m = grid_.axial_cuts / grid_.height_m;
+  // Pass 1: the valid points inside the cylinder, their offsets from the axis and heights kept in
+  // scratch (one spare slot: pass 2 takes two at a time). Pass 2: ring, section and azimuth, two
+  // points per SSE2 register (CylinderCoordinates).
+  thread_local std::vector<double> scratch;
+  scratch.resize(4 * (n + 1));
+  double* const offset_x = scratch.data();
+  double* const offset_y = offset_x + (n + 1);
+  double* const squared = offset_y + (n + 1);
+  double* const height = squared + (n + 1);
   size_t inside = 0;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& point = points_in_world[i];
@@ -202,20 +319,36 @@ void CylHon::PrepareAt(const std::vector<Eigen::Vector3f>& points_in_world,
       ++cloud->points_outside;
       continue;
     }
-    const double ring = grid_.equal_area_rings ? radius_squared * rings_per_m2
-                                               : std::sqrt(radius_squared) * rings_per_m;
-    const int radial = std::min(static_cast<int>(ring), grid_.radial_cuts - 1);
-    const int axial = std::min(static_cast<int>(z * sections_per_m), grid_.axial_cuts - 1);
-    double sector = Atan2Inline(dy, dx) * sectors_per_rad;  // [-A/2, A/2]
-    if (sector < 0) sector += sectors;
-    if (sector >= sectors) sector -= sectors;
-    cloud->block_base[inside] = grid_.BlockIndex(radial, 0, axial);
-    cloud->world_sector[inside] = sector;
+    offset_x[inside] = dx;
+    offset_y[inside] = dy;
+    squared[inside] = radius_squared;
+    height[inside] = z;
     float* normal_out = cloud->normals_xyz.data() + 3 * inside;
     normal_out[0] = normal.x();
     normal_out[1] = normal.y();
     normal_out[2] = normal.z();
     ++inside;
+  }
+  offset_x[inside] = 1.0;  // the spare slot: a harmless point on the axis's +x side
+  offset_y[inside] = squared[inside] = height[inside] = 0.0;
+  CylinderCoordinates coordinates;
+  coordinates.sectors = sectors;
+  coordinates.sectors_per_rad = sectors_per_rad;
+  coordinates.rings_per_m = rings_per_m;
+  coordinates.rings_per_m2 = rings_per_m2;
+  coordinates.sections_per_m = sections_per_m;
+  coordinates.equal_area_rings = grid_.equal_area_rings;
+  coordinates.radial_cuts = grid_.radial_cuts;
+  coordinates.axial_cuts = grid_.axial_cuts;
+  coordinates.azimuth_cuts = grid_.azimuth_cuts;
+  for (size_t i = 0; i < inside; i += 2) {
+    int32_t radial[2], axial[2];
+    double sector[2];
+    coordinates.Pair(offset_x + i, offset_y + i, squared + i, height + i, radial, axial, sector);
+    for (size_t j = 0; j < 2 && i + j < inside; ++j) {
+      cloud->block_base[i + j] = grid_.BlockIndex(radial[j], 0, axial[j]);
+      cloud->world_sector[i + j] = sector[j];
+    }
   }
   cloud->points_inside = static_cast<int>(inside);
   cloud->block_base.resize(inside);
@@ -225,106 +358,280 @@ void CylHon::PrepareAt(const std::vector<Eigen::Vector3f>& points_in_world,
 
 namespace {
 
-// eq. 5 + 7 for every point: faces_in_world are the polyhedron's face normals rotated by +h, so
-// n_world · (Rz(h) n_f) = (Rz(-h) n_world) · n_f, the projection in the cylinder frame. Faces are
-// stored x[], y[], z[] so the projections vectorise; bins accumulate in float (a histogram that is
-// L1-normalised next: float's 1e-7 relative rounding is far below anything a classifier sees).
-template <int kFaces>
-void AccumulateBlocks(const PreparedCloud& cloud, const float* faces_in_world, double shift_sectors,
-                      int azimuth_cuts, int radial_cuts, bool klaser, float neighbour_cos,
-                      float* histogram) {
-  const size_t n = cloud.block_base.size();
-  const double sectors = azimuth_cuts;
-  float face_x[kFaces], face_y[kFaces], face_z[kFaces];
-  for (int f = 0; f < kFaces; ++f) {
-    face_x[f] = faces_in_world[3 * f];
-    face_y[f] = faces_in_world[3 * f + 1];
-    face_z[f] = faces_in_world[3 * f + 2];
+// Four floats, one SIMD register where the target has one (SSE2 is x86-64's baseline; no wider
+// instruction set is assumed, so the bits do not depend on the machine). Every operation is one
+// IEEE single-precision operation per lane, as in the scalar code it replaced, so the histograms
+// are bit for bit those of a face-by-face loop in the same order.
+#if defined(__SSE2__)
+struct Float4 {
+  __m128 v;
+  static Float4 Load(const float* p) { return {_mm_load_ps(p)}; }  // 16-byte aligned
+  static Float4 Splat(float x) { return {_mm_set1_ps(x)}; }
+  void Store(float* p) const { _mm_store_ps(p, v); }
+  friend Float4 operator+(Float4 a, Float4 b) { return {_mm_add_ps(a.v, b.v)}; }
+  friend Float4 operator-(Float4 a, Float4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+  friend Float4 operator*(Float4 a, Float4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+  Float4 Negated() const { return {_mm_xor_ps(v, _mm_set1_ps(-0.0f))}; }
+  // std::max(0.0f, x) = (0 < x) ? x : +0, and maxps(x, 0) = (x > 0) ? x : +0: the same.
+  Float4 PositivePart() const { return {_mm_max_ps(v, _mm_setzero_ps())}; }
+};
+#else
+struct Float4 {
+  float v[4];
+  static Float4 Load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+  static Float4 Splat(float x) { return {{x, x, x, x}}; }
+  void Store(float* p) const { std::copy(v, v + 4, p); }
+  template <typename Op>
+  static Float4 Lanes(Float4 a, Float4 b, Op op) {
+    return {{op(a.v[0], b.v[0]), op(a.v[1], b.v[1]), op(a.v[2], b.v[2]), op(a.v[3], b.v[3])}};
   }
+  friend Float4 operator+(Float4 a, Float4 b) {
+    return Lanes(a, b, [](float x, float y) { return x + y; });
+  }
+  friend Float4 operator-(Float4 a, Float4 b) {
+    return Lanes(a, b, [](float x, float y) { return x - y; });
+  }
+  friend Float4 operator*(Float4 a, Float4 b) {
+    return Lanes(a, b, [](float x, float y) { return x * y; });
+  }
+  Float4 Negated() const {
+    return Lanes(*this, *this, [](float x, float) { return -x; });
+  }
+  Float4 PositivePart() const {
+    return Lanes(*this, *this, [](float x, float) { return std::max(0.0f, x); });
+  }
+};
+#endif
+
+// What AccumulateAllBlocks needs besides the cloud (see CylHon::DescribeAll).
+struct KernelArgs {
+  const float* faces;             // per hypothesis kGroups × {x[4], y[4], z[4]}, 16-byte aligned
+  const double* shifts;           // per hypothesis (at most kChunk), then one 0
+  const int32_t* sector_offsets;  // [k · azimuth_cuts + sector]: where hypothesis k's sector starts
+  int hypotheses;
+  int azimuth_cuts;
+  int face_count;
+  const int* bin_of_face;  // a face's bin within a block of the histograms
+  float neighbour_cos;
+};
+
+// The hypotheses' sectors of one point (at most kChunk): sector_pos = world sector − shift, plus
+// azimuth_cuts when negative, then min(int(sector_pos), azimuth_cuts − 1), the former per-point
+// expression. With SSE2 two hypotheses per register: pos + (mask & A) adds +0 where the scalar
+// code added nothing (the integer part is the same), and as sector_pos <= A, min(s, A − 1) is
+// s − (s == A).
+constexpr int kChunk = 8;
+inline void SectorsOf(double sector_of_world, const double* shifts, int count, int azimuth_cuts,
+                      int32_t* sectors) {
+#if defined(__SSE2__)
+  const __m128d world = _mm_set1_pd(sector_of_world);
+  const __m128d cuts = _mm_set1_pd(azimuth_cuts);
+  const __m128i cuts_int = _mm_set1_epi32(azimuth_cuts);
+  for (int k = 0; k < count; k += 2) {
+    __m128d pos = _mm_sub_pd(world, _mm_loadu_pd(shifts + k));
+    pos = _mm_add_pd(pos, _mm_and_pd(_mm_cmplt_pd(pos, _mm_setzero_pd()), cuts));
+    __m128i sector = _mm_cvttpd_epi32(pos);
+    sector = _mm_add_epi32(sector, _mm_cmpeq_epi32(sector, cuts_int));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(sectors + k), sector);
+  }
+#else
+  for (int k = 0; k < count; ++k) {
+    double sector_pos = sector_of_world - shifts[k];
+    if (sector_pos < 0) sector_pos += azimuth_cuts;
+    sectors[k] = std::min(static_cast<int>(sector_pos), azimuth_cuts - 1);
+  }
+#endif
+}
+
+// eq. 5 + 7 for every point and every hypothesis in one pass (a point's data is read once; the
+// hypotheses' histograms are small enough to stay in cache together). For hypothesis k the faces
+// are the polyhedron's face normals rotated by +h_k, 4 per group as x[4] y[4] z[4], zero past the
+// last: n_world · (Rz(h) n_f) = (Rz(-h) n_world) · n_f, the projection in the cylinder frame,
+// computed as (nx fx + ny fy) + nz fz like the former scalar code. kPaired (every face has its
+// antipode, all but the tetrahedron): the groups hold one face of each pair and the antipode's
+// projection is the exact negation (its rotated normal is the exact negation, and IEEE rounding
+// is symmetric), so a block keeps the first faces' bins, then their antipodes' (bin_of_face).
+// Padding bins add zeros and are dropped by the normalisation. The bins accumulate in float (a
+// histogram that is L1-normalised next: float's 1e-7 relative rounding is far below anything a
+// classifier sees), each bin's sum in point order, as before.
+template <int kGroups, bool kPaired, bool kKlaser>
+void AccumulateAllBlocks(const PreparedCloud& cloud, const KernelArgs& args, float* histograms) {
+  constexpr int kFaceFloats = 12 * kGroups;
+  constexpr int kPadded = (kPaired ? 8 : 4) * kGroups;
+  const size_t n = cloud.block_base.size();
   const int32_t* block_base = cloud.block_base.data();
   const double* world_sector = cloud.world_sector.data();
   const float* normals = cloud.normals_xyz.data();
+  alignas(16) int32_t sectors[kChunk];
   for (size_t i = 0; i < n; ++i) {
-    double sector_pos = world_sector[i] - shift_sectors;
-    if (sector_pos < 0) sector_pos += sectors;
-    const int sector = std::min(static_cast<int>(sector_pos), azimuth_cuts - 1);
-    float* bins = histogram + size_t(block_base[i] + sector * radial_cuts) * kFaces;
     const float nx = normals[3 * i], ny = normals[3 * i + 1], nz = normals[3 * i + 2];
-    float projection[kFaces];
-    for (int f = 0; f < kFaces; ++f) {
-      projection[f] = std::max(0.0f, nx * face_x[f] + ny * face_y[f] + nz * face_z[f]);
+    const Float4 x = Float4::Splat(nx), y = Float4::Splat(ny), z = Float4::Splat(nz);
+    float length = 0, threshold = 0;
+    if (kKlaser) {  // see QuantiseNormal
+      length = std::sqrt(nx * nx + ny * ny + nz * nz);
+      threshold = args.neighbour_cos * length;
     }
-    if (klaser) {  // see QuantiseNormal
-      const float length = std::sqrt(nx * nx + ny * ny + nz * nz);
-      const float threshold = neighbour_cos * length;
-      float squared = 0;
-      for (int f = 0; f < kFaces; ++f) {
-        projection[f] = std::max(0.0f, projection[f] - threshold);
-        squared += projection[f] * projection[f];
-      }
-      if (squared > 0) {
-        const float scale = length / std::sqrt(squared);
-        for (int f = 0; f < kFaces; ++f) projection[f] *= scale;
+    float* const point_bins = histograms + size_t(block_base[i]) * kPadded;
+    SectorsOf(world_sector[i], args.shifts, args.hypotheses, args.azimuth_cuts, sectors);
+    {
+      for (int k = 0; k < args.hypotheses; ++k) {
+        float* bins = point_bins + args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
+        const float* face = args.faces + size_t(k) * kFaceFloats;
+        Float4 projection[kPaired ? 2 * kGroups : kGroups];
+        for (int g = 0; g < kGroups; ++g) {
+          const Float4 dot = x * Float4::Load(face + 12 * g) + y * Float4::Load(face + 12 * g + 4) +
+                             z * Float4::Load(face + 12 * g + 8);
+          projection[g] = dot.PositivePart();
+          if (kPaired) projection[kGroups + g] = dot.Negated().PositivePart();
+        }
+        if (kKlaser) {
+          constexpr int kVectors = kPaired ? 2 * kGroups : kGroups;
+          const Float4 t = Float4::Splat(threshold);
+          alignas(16) float p[kPadded];
+          for (int v = 0; v < kVectors; ++v) {
+            projection[v] = (projection[v] - t).PositivePart();
+            projection[v].Store(p + 4 * v);
+          }
+          // The squared length in face order (a float sum's bits depend on its order).
+          float squared = 0;
+          for (int f = 0; f < args.face_count; ++f) {
+            const float q = p[args.bin_of_face[f]];
+            squared += q * q;
+          }
+          if (squared > 0) {
+            const Float4 scale = Float4::Splat(length / std::sqrt(squared));
+            for (int v = 0; v < kVectors; ++v) projection[v] = projection[v] * scale;
+          }
+        }
+        for (int g = 0; g < (kPaired ? 2 * kGroups : kGroups); ++g) {
+          (Float4::Load(bins + 4 * g) + projection[g]).Store(bins + 4 * g);
+        }
       }
     }
-    for (int f = 0; f < kFaces; ++f) bins[f] += projection[f];
   }
+}
+
+template <int kGroups, bool kPaired>
+void AccumulateAllBlocks(bool klaser, const PreparedCloud& cloud, const KernelArgs& args,
+                         float* histograms) {
+  if (klaser) {
+    AccumulateAllBlocks<kGroups, kPaired, true>(cloud, args, histograms);
+  } else {
+    AccumulateAllBlocks<kGroups, kPaired, false>(cloud, args, histograms);
+  }
+}
+
+// 16-byte aligned scratch (the kernel's aligned loads), reused across calls.
+template <typename T>
+T* AlignedScratch(std::vector<T>* buffer, size_t count) {
+  buffer->assign(count + 16 / sizeof(T), T(0));
+  void* begin = buffer->data();
+  size_t space = buffer->size() * sizeof(T);
+  return static_cast<T*>(std::align(16, count * sizeof(T), begin, space));
 }
 
 }  // namespace
 
 void CylHon::Describe(const PreparedCloud& cloud, double hypothesis_deg, float* descriptor) const {
-  const int faces = polyhedron_.faces();
-  const double hypothesis_rad = hypothesis_deg * M_PI / 180.0;
-  const double cos_h = std::cos(hypothesis_rad);
-  const double sin_h = std::sin(hypothesis_rad);
-  std::vector<float> faces_in_world(3 * faces);
-  for (int f = 0; f < faces; ++f) {
-    const Eigen::Vector3f& in_cylinder = polyhedron_.face_normals[f];
-    faces_in_world[3 * f] = static_cast<float>(cos_h * in_cylinder.x() - sin_h * in_cylinder.y());
-    faces_in_world[3 * f + 1] =
-        static_cast<float>(sin_h * in_cylinder.x() + cos_h * in_cylinder.y());
-    faces_in_world[3 * f + 2] = in_cylinder.z();
-  }
-  // Azimuth zero at the hypothesis: shift the world sector position by h in sector units.
-  const double sectors = grid_.azimuth_cuts;
-  double shift = hypothesis_rad / grid_.sector_rad();
-  shift -= sectors * std::floor(shift / sectors);
-  if (shift >= sectors) shift = 0;
+  DescribeAll(cloud, std::vector<double>{hypothesis_deg}, descriptor);
+}
 
-  thread_local std::vector<float> histogram;  // scratch, reused across calls
-  histogram.assign(size_t(dimension_), 0.0f);
+void CylHon::DescribeAll(const PreparedCloud& cloud, const std::vector<double>& hypotheses_deg,
+                         float* descriptors) const {
+  // kChunk hypotheses per pass over the points, so their histograms stay in cache together.
+  for (size_t first = 0; first < hypotheses_deg.size(); first += kChunk) {
+    const size_t count = std::min<size_t>(kChunk, hypotheses_deg.size() - first);
+    DescribeChunk(cloud, hypotheses_deg.data() + first, static_cast<int>(count),
+                  descriptors + first * size_t(dimension_));
+  }
+}
+
+void CylHon::DescribeChunk(const PreparedCloud& cloud, const double* hypotheses_deg,
+                           int hypotheses, float* descriptors) const {
+  const int faces = polyhedron_.faces();
+  const int azimuth_cuts = grid_.azimuth_cuts;
+  const double sectors = azimuth_cuts;
+  const int face_floats = 12 * groups_;
+  // Scratch reused across calls: the rotated faces, one histogram (bins_per_block_ per block) per
+  // hypothesis.
+  thread_local std::vector<float> face_buffer, histogram_buffer;
+  float* faces_in_world = AlignedScratch(&face_buffer, size_t(hypotheses) * face_floats);
+  double shifts[kChunk + 1] = {};
+  const size_t histogram_floats = size_t(grid_.blocks()) * bins_per_block_;
+  thread_local std::vector<int32_t> sector_offsets;
+  sector_offsets.resize(size_t(hypotheses) * azimuth_cuts);
+  for (int k = 0; k < hypotheses; ++k) {
+    const double hypothesis_rad = hypotheses_deg[k] * M_PI / 180.0;
+    const double cos_h = std::cos(hypothesis_rad);
+    const double sin_h = std::sin(hypothesis_rad);
+    float* out = faces_in_world + size_t(k) * face_floats;
+    for (size_t slot = 0; slot < group_faces_.size(); ++slot) {
+      const Eigen::Vector3f& in_cylinder = polyhedron_.face_normals[group_faces_[slot]];
+      float* group = out + 12 * (slot / 4);
+      group[slot % 4] = static_cast<float>(cos_h * in_cylinder.x() - sin_h * in_cylinder.y());
+      group[4 + slot % 4] = static_cast<float>(sin_h * in_cylinder.x() + cos_h * in_cylinder.y());
+      group[8 + slot % 4] = in_cylinder.z();
+    }
+    // Azimuth zero at the hypothesis: shift the world sector position by h in sector units.
+    double shift = hypothesis_rad / grid_.sector_rad();
+    shift -= sectors * std::floor(shift / sectors);
+    if (shift >= sectors) shift = 0;
+    shifts[k] = shift;
+    for (int sector = 0; sector < azimuth_cuts; ++sector) {
+      sector_offsets[size_t(k) * azimuth_cuts + sector] = static_cast<int32_t>(
+          k * histogram_floats + size_t(sector) * grid_.radial_cuts * bins_per_block_);
+    }
+  }
+  float* h = AlignedScratch(&histogram_buffer, histogram_floats * hypotheses);
+  KernelArgs args;
+  args.faces = faces_in_world;
+  args.shifts = shifts;
+  args.sector_offsets = sector_offsets.data();
+  args.hypotheses = hypotheses;
+  args.azimuth_cuts = azimuth_cuts;
+  args.face_count = faces;
+  args.bin_of_face = bin_of_face_.data();
+  args.neighbour_cos = polyhedron_.neighbour_cos;
   const bool klaser = options_.klaser_threshold && polyhedron_.neighbour_cos > 0;
-  const float neighbour_cos = polyhedron_.neighbour_cos;
-  const int a = grid_.azimuth_cuts, r = grid_.radial_cuts;
-  float* h = histogram.data();
-  const float* fw = faces_in_world.data();
-  switch (faces) {
-    case 4:
-      AccumulateBlocks<4>(cloud, fw, shift, a, r, klaser, neighbour_cos, h);
+  switch ((paired_ ? 10 : 0) + groups_) {
+    case 1:
+      AccumulateAllBlocks<1, false>(klaser, cloud, args, h);
       break;
-    case 6:
-      AccumulateBlocks<6>(cloud, fw, shift, a, r, klaser, neighbour_cos, h);
+    case 2:
+      AccumulateAllBlocks<2, false>(klaser, cloud, args, h);
       break;
-    case 8:
-      AccumulateBlocks<8>(cloud, fw, shift, a, r, klaser, neighbour_cos, h);
+    case 3:
+      AccumulateAllBlocks<3, false>(klaser, cloud, args, h);
+      break;
+    case 5:
+      AccumulateAllBlocks<5, false>(klaser, cloud, args, h);
+      break;
+    case 11:
+      AccumulateAllBlocks<1, true>(klaser, cloud, args, h);
       break;
     case 12:
-      AccumulateBlocks<12>(cloud, fw, shift, a, r, klaser, neighbour_cos, h);
+      AccumulateAllBlocks<2, true>(klaser, cloud, args, h);
       break;
-    case 20:
-      AccumulateBlocks<20>(cloud, fw, shift, a, r, klaser, neighbour_cos, h);
+    case 13:
+      AccumulateAllBlocks<3, true>(klaser, cloud, args, h);
       break;
     default:
       CYLHON_CHECK(false);
   }
-  // eq. 6: per-block L1 normalisation; an empty block stays all zeros. eq. 8: blocks in order.
-  for (int block = 0; block < grid_.blocks(); ++block) {
-    const float* bins = h + size_t(block) * faces;
-    double sum = 0;
-    for (int f = 0; f < faces; ++f) sum += bins[f];
-    float* out = descriptor + size_t(block) * faces;
-    for (int f = 0; f < faces; ++f) out[f] = sum > 0 ? static_cast<float>(bins[f] / sum) : 0.0f;
+  // eq. 6: per-block L1 normalisation in face order; an empty block stays all zeros. eq. 8: blocks
+  // in order.
+  const int* bin_of_face = bin_of_face_.data();
+  for (int k = 0; k < hypotheses; ++k) {
+    const float* histogram = h + k * histogram_floats;
+    float* descriptor = descriptors + size_t(k) * dimension_;
+    for (int block = 0; block < grid_.blocks(); ++block) {
+      const float* bins = histogram + size_t(block) * bins_per_block_;
+      double sum = 0;
+      for (int f = 0; f < faces; ++f) sum += bins[bin_of_face[f]];
+      float* out = descriptor + size_t(block) * faces;
+      for (int f = 0; f < faces; ++f)
+        out[f] = sum > 0 ? static_cast<float>(bins[bin_of_face[f]] / sum) : 0.0f;
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 //   const PreparedCloud cloud = describer.Prepare(points_in_world, normals_in_world);  // once
 //   for (double hypothesis_deg : HypothesisAngles(options))
 //     describer.Describe(cloud, hypothesis_deg, row);                                   // cheap
+//   describer.DescribeAll(cloud, HypothesisAngles(options), rows);  // the same rows, one pass
 //
 // A hypothesis h (world azimuth of the front, degrees about +z) sets azimuth zero of the cylinder
 // AND the frame the normals are expressed in (normal_in_cylinder = Rz(-h) · normal_in_world), so
@@ -90,16 +91,32 @@ class CylHon {
   /// \brief eq. 5–8 for the hypothesis `hypothesis_deg`; writes dimension() floats to `descriptor`.
   void Describe(const PreparedCloud& cloud, double hypothesis_deg, float* descriptor) const;
   std::vector<float> Describe(const PreparedCloud& cloud, double hypothesis_deg) const;
+  /// \brief Describe for every hypothesis in one pass over the points: row k (dimension() floats
+  /// at descriptors + k · dimension()) is bit for bit Describe(cloud, hypotheses_deg[k]).
+  void DescribeAll(const PreparedCloud& cloud, const std::vector<double>& hypotheses_deg,
+                   float* descriptors) const;
 
   int dimension() const { return dimension_; }
   const Polyhedron& polyhedron() const { return polyhedron_; }
   const CylinderGrid& grid() const { return grid_; }
 
  private:
+  // DescribeAll for at most 8 hypotheses: one pass over the points.
+  void DescribeChunk(const PreparedCloud& cloud, const double* hypotheses_deg, int hypotheses,
+                     float* descriptors) const;
+
   DescriptorOptions options_;
   CylinderGrid grid_;
   Polyhedron polyhedron_;
   int dimension_ = 0;
+  // The histograms' layout in DescribeAll (see its kernel): the faces projected in groups of 4,
+  // whether each one's antipode is taken as its negation, and where each face's bin lies in a
+  // block.
+  std::vector<int> group_faces_;
+  int groups_ = 0;
+  bool paired_ = false;
+  int bins_per_block_ = 0;
+  std::vector<int> bin_of_face_;
 };
 
 /// \brief atan2 to < 1e-9 rad without libm's cost (Prepare's per-point azimuth); (0, 0) gives 0.

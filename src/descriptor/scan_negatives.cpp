@@ -81,9 +81,8 @@ DescriptorSet DescribeScanNegatives(const CandidateSet& set, const DescriptorOpt
       ++made;
       const size_t first = out.descriptors.size();
       out.descriptors.resize(first + hypotheses_deg.size() * row_floats);
+      describer.DescribeAll(cloud, hypotheses_deg, out.descriptors.data() + first);
       for (size_t h = 0; h < hypotheses_deg.size(); ++h) {
-        describer.Describe(cloud, hypotheses_deg[h],
-                           out.descriptors.data() + first + h * row_floats);
         out.label.push_back(0);
         out.subject.push_back(candidate.subject);
         out.view.push_back(static_cast<int8_t>(candidate.view));

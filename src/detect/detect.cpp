@@ -56,7 +56,7 @@ FrameResult DetectFrame(const std::string& session, int frame,
                         const std::vector<OrganizedView>& views, const Calibration& calibration,
                         const ReconstructOptions& reconstruct, const DescriptorOptions& descriptor,
                         const ScanOptions& scan, DetectMethod method,
-                        const CylinderScorer& scorer) {
+                        const CylinderBatchScorer& scorer) {
   FrameResult result;
   result.stats.frames = 1;
   double start = ThreadCpuSeconds();
@@ -78,7 +78,9 @@ FrameResult DetectFrame(const std::string& session, int frame,
   } else {
     const CylHon describer(descriptor);
     const std::vector<double> hypotheses = HypothesisAngles(descriptor);
-    std::vector<float> row(describer.dimension());
+    const int dimension = describer.dimension();
+    std::vector<float> rows(hypotheses.size() * dimension);
+    std::vector<double> scores(hypotheses.size());
     for (const FrameCandidate& candidate : candidates) {
       const PreparedCloud prepared =
           describer.Prepare(candidate.cpc.points_in_world, candidate.cpc.normals_in_world);
@@ -89,12 +91,13 @@ FrameResult DetectFrame(const std::string& session, int frame,
       detection.y_m = prepared.axis_xy.y();
       detection.points = prepared.points_inside;
       detection.score = -INFINITY;
-      for (double hypothesis_deg : hypotheses) {
-        describer.Describe(prepared, hypothesis_deg, row.data());
-        const double score = scorer(row.data(), describer.dimension());
-        if (score > detection.score) {
-          detection.score = score;
-          detection.facing_deg = hypothesis_deg;
+      // Every hypothesis described in one pass and scored as one batch.
+      describer.DescribeAll(prepared, hypotheses, rows.data());
+      scorer(rows.data(), static_cast<int>(hypotheses.size()), dimension, scores.data());
+      for (size_t k = 0; k < hypotheses.size(); ++k) {
+        if (scores[k] > detection.score) {
+          detection.score = scores[k];
+          detection.facing_deg = hypotheses[k];
         }
       }
       if (detection.score >= scan.min_score) result.found.push_back(detection);
@@ -111,6 +114,16 @@ std::vector<DetectionRow> DetectInRecording(
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
     const CylinderScorer& scorer, const Shard& shard, DetectStats* stats,
+    const DetectedFrameSink& on_frame, int threads) {
+  return DetectInRecording(recording_dir, calibration, calibration_name, reconstruct, descriptor,
+                           scan, method, RowByRow(scorer), shard, stats, on_frame, threads);
+}
+
+std::vector<DetectionRow> DetectInRecording(
+    const std::string& recording_dir, const Calibration& calibration,
+    const std::string& calibration_name, const ReconstructOptions& reconstruct,
+    const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
+    const CylinderBatchScorer& scorer, const Shard& shard, DetectStats* stats,
     const DetectedFrameSink& on_frame, int threads) {
   if (method == DetectMethod::kPclPeople) {
     return MergeKinects(DetectPclPeopleEachKinect(recording_dir, calibration, calibration_name,

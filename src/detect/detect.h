@@ -87,6 +87,14 @@ std::vector<DetectionRow> DetectInRecording(
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
     const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
     const DetectedFrameSink& on_frame = nullptr, int threads = 1);
+/// \brief The same with a batch scorer (e.g. SvmModel::Scores): a scan scores its cells'
+/// hypotheses kScanCellsPerBatch cells at a time, the clusters each candidate's hypotheses at once.
+std::vector<DetectionRow> DetectInRecording(
+    const std::string& recording_dir, const Calibration& calibration,
+    const std::string& calibration_name, const ReconstructOptions& reconstruct,
+    const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
+    const CylinderBatchScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
+    const DetectedFrameSink& on_frame = nullptr, int threads = 1);
 
 /// \brief PCL's people detections of every Kinect of every frame the shard owns (as
 /// ForEachRecordingFrame numbers them), each on the floor in the world frame, confidence >=

@@ -180,6 +180,41 @@ CylinderScorer FirstPassScorer(CylinderScorer cheap, double min_cheap_score, Cyl
   };
 }
 
+CylinderBatchScorer RowByRow(CylinderScorer scorer) {
+  if (!scorer) return nullptr;
+  return [scorer = std::move(scorer)](const float* rows, int count, int dimension,
+                                      double* scores) {
+    for (int r = 0; r < count; ++r) scores[r] = scorer(rows + size_t(r) * dimension, dimension);
+  };
+}
+
+CylinderBatchScorer FirstPassScorer(CylinderBatchScorer cheap, double min_cheap_score,
+                                    CylinderBatchScorer full, std::atomic<size_t>* full_calls) {
+  return [cheap = std::move(cheap), min_cheap_score, full = std::move(full), full_calls](
+             const float* rows, int count, int dimension, double* scores) {
+    cheap(rows, count, dimension, scores);
+    thread_local std::vector<float> passed;
+    thread_local std::vector<int> passed_rows;
+    thread_local std::vector<double> full_scores;
+    passed.clear();
+    passed_rows.clear();
+    for (int r = 0; r < count; ++r) {
+      if (!(scores[r] >= min_cheap_score)) {
+        scores[r] = -INFINITY;
+        continue;
+      }
+      passed_rows.push_back(r);
+      passed.insert(passed.end(), rows + size_t(r) * dimension, rows + size_t(r + 1) * dimension);
+    }
+    if (passed_rows.empty()) return;
+    const int n = static_cast<int>(passed_rows.size());
+    if (full_calls != nullptr) full_calls->fetch_add(size_t(n), std::memory_order_relaxed);
+    full_scores.resize(size_t(n));
+    full(passed.data(), n, dimension, full_scores.data());
+    for (int i = 0; i < n; ++i) scores[passed_rows[i]] = full_scores[i];
+  };
+}
+
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> cells, double radius_m,
                                          double min_score) {
   std::sort(cells.begin(), cells.end(), [](const Detection& a, const Detection& b) {
@@ -207,6 +242,14 @@ std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points
                                       const std::vector<Eigen::Vector3f>& normals_in_world,
                                       const DescriptorOptions& descriptor, const ScanOptions& scan,
                                       const CylinderScorer& scorer, ScanStats* stats) {
+  return ScoreFloorGrid(points_in_world, normals_in_world, descriptor, scan, RowByRow(scorer),
+                        stats);
+}
+
+std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points_in_world,
+                                      const std::vector<Eigen::Vector3f>& normals_in_world,
+                                      const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                      const CylinderBatchScorer& scorer, ScanStats* stats) {
   CYLHON_CHECK(points_in_world.size() == normals_in_world.size());
   CYLHON_CHECK(scan.Check().empty() && descriptor.Check().empty());
   // The canonical order: the points that can fall inside a cylinder (finite, with a finite normal,
@@ -235,7 +278,12 @@ std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points
   const FloorGrid grid(points, scan.grid_step_m, scan.area_margin_m);
   const CylHon describer(descriptor);
   const std::vector<double> hypotheses = HypothesisAngles(descriptor);
-  std::vector<float> row(describer.dimension());
+  const int dimension = describer.dimension();
+  const size_t rows_per_cell = hypotheses.size();
+  // A batch: up to kScanCellsPerBatch described cells, every hypothesis of each, scored at once.
+  std::vector<float> rows(kScanCellsPerBatch * rows_per_cell * size_t(dimension));
+  std::vector<double> scores(kScanCellsPerBatch * rows_per_cell);
+  std::vector<Detection> batch;
   std::vector<int> gathered;
   std::vector<Eigen::Vector3f> cell_points, cell_normals;
   PreparedCloud prepared;
@@ -243,6 +291,22 @@ std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points
   local.points = points.size();
   local.grid_cells = grid.cells();
   std::vector<Detection> scored;
+  const auto score_batch = [&] {
+    if (batch.empty()) return;
+    scorer(rows.data(), static_cast<int>(batch.size() * rows_per_cell), dimension, scores.data());
+    for (size_t c = 0; c < batch.size(); ++c) {
+      Detection& cell = batch[c];
+      for (size_t k = 0; k < rows_per_cell; ++k) {
+        const double score = scores[c * rows_per_cell + k];
+        if (score > cell.score) {
+          cell.score = score;
+          cell.facing_deg = hypotheses[k];
+        }
+      }
+      scored.push_back(cell);
+    }
+    batch.clear();
+  };
   for (int column = 0; column < grid.columns(); ++column) {  // x then y: the documented order
     for (int r = 0; r < grid.rows(); ++r) {
       const Eigen::Vector2d centre = grid.CellCentre(column, r);
@@ -264,18 +328,14 @@ std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points
       cell.y_m = centre.y();
       cell.points = prepared.points_inside;
       cell.score = -INFINITY;
-      for (double hypothesis_deg : hypotheses) {
-        describer.Describe(prepared, hypothesis_deg, row.data());
-        const double score = scorer(row.data(), describer.dimension());
-        if (score > cell.score) {
-          cell.score = score;
-          cell.facing_deg = hypothesis_deg;
-        }
-      }
+      describer.DescribeAll(prepared, hypotheses,
+                            rows.data() + batch.size() * rows_per_cell * dimension);
+      batch.push_back(cell);
       ++local.scored_cells;
-      scored.push_back(cell);
+      if (batch.size() == size_t(kScanCellsPerBatch)) score_batch();
     }
   }
+  score_batch();
   if (stats != nullptr) *stats = local;
   return scored;
 }
@@ -284,6 +344,13 @@ std::vector<Detection> ScanCloud(const std::vector<Eigen::Vector3f>& points_in_w
                                  const std::vector<Eigen::Vector3f>& normals_in_world,
                                  const DescriptorOptions& descriptor, const ScanOptions& scan,
                                  const CylinderScorer& scorer, ScanStats* stats) {
+  return ScanCloud(points_in_world, normals_in_world, descriptor, scan, RowByRow(scorer), stats);
+}
+
+std::vector<Detection> ScanCloud(const std::vector<Eigen::Vector3f>& points_in_world,
+                                 const std::vector<Eigen::Vector3f>& normals_in_world,
+                                 const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                 const CylinderBatchScorer& scorer, ScanStats* stats) {
   return SuppressNonMaxima(
       ScoreFloorGrid(points_in_world, normals_in_world, descriptor, scan, scorer, stats),
       scan.nms_radius_m, scan.min_score);

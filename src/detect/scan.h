@@ -92,6 +92,13 @@ std::vector<Detection> SuppressNonMaxima(std::vector<Detection> cells, double ra
 
 /// \brief Scores one descriptor row of `dimension` floats; higher is more human.
 using CylinderScorer = std::function<double(const float* row, int dimension)>;
+/// \brief Scores `count` rows of `dimension` floats each (rows + r · dimension) into
+/// scores[0 .. count), as a CylinderScorer would one by one; e.g. SvmModel::Scores, which scores
+/// an RBF model's rows as one matrix product (a cell's hypotheses, several cells together).
+using CylinderBatchScorer =
+    std::function<void(const float* rows, int count, int dimension, double* scores)>;
+/// \brief `scorer` called row by row (empty when `scorer` is).
+CylinderBatchScorer RowByRow(CylinderScorer scorer);
 
 /// \brief A first pass (issue 17: an RBF model with hundreds of support vectors is slow per cell):
 /// `cheap` scores every row, and only the rows it gives at least `min_cheap_score` go to `full`;
@@ -99,6 +106,11 @@ using CylinderScorer = std::function<double(const float* row, int dimension)>;
 /// rows `full` scored. E.g. cheap = a linear SVM (one dot product), full = the RBF model.
 CylinderScorer FirstPassScorer(CylinderScorer cheap, double min_cheap_score, CylinderScorer full,
                                std::atomic<size_t>* full_calls = nullptr);
+/// \brief The same for batches: `cheap` scores the whole batch, `full` one batch of the rows it
+/// passes (in their order).
+CylinderBatchScorer FirstPassScorer(CylinderBatchScorer cheap, double min_cheap_score,
+                                    CylinderBatchScorer full,
+                                    std::atomic<size_t>* full_calls = nullptr);
 
 /// \brief What one scan did.
 struct ScanStats {
@@ -112,12 +124,26 @@ struct ScanStats {
 /// least min_points valid points, with every hypothesis of `descriptor`, and returns every scored
 /// cell (sorted by x then y). Points and normals: world frame, floor z = 0, same length. The result
 /// does not depend on the order of the points (they are put in a canonical order first).
+/// The cells' rows are scored in batches of up to kScanCellsPerBatch cells (every hypothesis of
+/// each), in the grid's order, so the batches do not depend on anything but the cloud.
+std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points_in_world,
+                                      const std::vector<Eigen::Vector3f>& normals_in_world,
+                                      const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                      const CylinderBatchScorer& scorer,
+                                      ScanStats* stats = nullptr);
 std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points_in_world,
                                       const std::vector<Eigen::Vector3f>& normals_in_world,
                                       const DescriptorOptions& descriptor, const ScanOptions& scan,
                                       const CylinderScorer& scorer, ScanStats* stats = nullptr);
+/// \brief Cells per scoring batch: 16 cells × 4 hypotheses = 64 rows, where an RBF model's matrix
+/// product reads its support vectors once for all of them.
+constexpr int kScanCellsPerBatch = 16;
 
 /// \brief ScoreFloorGrid then SuppressNonMaxima: the people found in one frame.
+std::vector<Detection> ScanCloud(const std::vector<Eigen::Vector3f>& points_in_world,
+                                 const std::vector<Eigen::Vector3f>& normals_in_world,
+                                 const DescriptorOptions& descriptor, const ScanOptions& scan,
+                                 const CylinderBatchScorer& scorer, ScanStats* stats = nullptr);
 std::vector<Detection> ScanCloud(const std::vector<Eigen::Vector3f>& points_in_world,
                                  const std::vector<Eigen::Vector3f>& normals_in_world,
                                  const DescriptorOptions& descriptor, const ScanOptions& scan,

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
 
+#include "descriptor/former_kernel.h"
 #include "descriptor/random_cloud.h"
 #include "descriptor/reference.h"
 
@@ -82,6 +86,103 @@ TEST(Descriptor, FastEqualsReference) {
                  1e-5);
     }
   }
+}
+
+// Every polyhedron, Kläser's threshold on and off, equal-width and equal-area rings, and 1, 4, 7
+// and 8 hypotheses (plus angles off the even spacing), on a random cloud with points added on the
+// sector boundaries of each hypothesis (where a rounding difference would change the block).
+struct PropertyCase {
+  DescriptorOptions options;
+  std::vector<double> hypotheses_deg;
+  std::string name;
+};
+
+std::vector<PropertyCase> PropertyCases() {
+  std::vector<PropertyCase> cases;
+  for (PolyhedronKind kind :
+       {PolyhedronKind::kTetrahedron, PolyhedronKind::kCube, PolyhedronKind::kOctahedron,
+        PolyhedronKind::kDodecahedron, PolyhedronKind::kIcosahedron}) {
+    for (bool klaser : {false, true}) {
+      for (bool equal_area : {false, true}) {
+        for (int hypotheses : {1, 4, 7, 8}) {
+          PropertyCase c;
+          c.options.polyhedron = kind;
+          c.options.klaser_threshold = klaser;
+          c.options.equal_area_rings = equal_area;
+          c.options.hypotheses = hypotheses;
+          if (equal_area) c.options.azimuth_cuts = 6;  // a non-default grid too
+          c.hypotheses_deg = HypothesisAngles(c.options);
+          if (hypotheses == 7) c.hypotheses_deg.insert(c.hypotheses_deg.end(), {-45.0, 359.9, 37.5});
+          c.name = PolyhedronName(kind) + (klaser ? " klaser" : "") +
+                   (equal_area ? " equal-area" : "") + " " + std::to_string(hypotheses) + " hyp";
+          cases.push_back(c);
+        }
+      }
+    }
+  }
+  return cases;
+}
+
+Cloud CloudWithBoundaryPoints(uint64_t seed, const PropertyCase& c) {
+  Cloud cloud = RandomCloud(seed, 3000);
+  const Eigen::Vector2d axis = CylinderAxisXY(cloud.points_in_world, cloud.normals_in_world);
+  const double sector_deg = 360.0 / c.options.azimuth_cuts;
+  for (double hypothesis_deg : c.hypotheses_deg) {
+    for (int s = 0; s < c.options.azimuth_cuts; ++s) {
+      const double azimuth = (hypothesis_deg + s * sector_deg) * M_PI / 180.0;
+      cloud.points_in_world.emplace_back(static_cast<float>(axis.x() + 0.2 * std::cos(azimuth)),
+                                         static_cast<float>(axis.y() + 0.2 * std::sin(azimuth)),
+                                         1.0f);
+      cloud.normals_in_world.push_back(Eigen::Vector3f(0.6f, -0.48f, 0.64f));
+    }
+  }
+  return cloud;  // the added points move the centroid a little: they are near, not on, boundaries
+}
+
+TEST(Descriptor, DescribeAllIsBitIdenticalToTheFormerKernel) {
+  int seed = 600;
+  for (const PropertyCase& c : PropertyCases()) {
+    SCOPED_TRACE(c.name);
+    const Cloud cloud = CloudWithBoundaryPoints(seed++, c);
+    const CylHon describer(c.options);
+    const PreparedCloud prepared = describer.Prepare(cloud.points_in_world, cloud.normals_in_world);
+    const size_t d = describer.dimension();
+    std::vector<float> rows(c.hypotheses_deg.size() * d);
+    describer.DescribeAll(prepared, c.hypotheses_deg, rows.data());
+    for (size_t k = 0; k < c.hypotheses_deg.size(); ++k) {
+      const std::vector<float> former = testing::FormerDescriptor(
+          c.options, cloud.points_in_world, cloud.normals_in_world, c.hypotheses_deg[k]);
+      EXPECT_EQ(std::memcmp(rows.data() + k * d, former.data(), d * sizeof(float)), 0)
+          << "hypothesis " << c.hypotheses_deg[k];
+      const std::vector<float> one = describer.Describe(prepared, c.hypotheses_deg[k]);
+      EXPECT_EQ(std::memcmp(one.data(), former.data(), d * sizeof(float)), 0)
+          << "hypothesis " << c.hypotheses_deg[k];
+    }
+  }
+}
+
+TEST(Descriptor, DescribeAllIsWithinRoundingOfTheReference) {
+  // Not bit for bit: the fast kernel sums bins in float and takes the azimuth once in the world
+  // frame, the reference sums in double and rotates every point. Observed: at most ~1e-7.
+  int seed = 700;
+  double worst = 0;
+  for (const PropertyCase& c : PropertyCases()) {
+    SCOPED_TRACE(c.name);
+    const Cloud cloud = RandomCloud(seed++, 3000);
+    const CylHon describer(c.options);
+    const PreparedCloud prepared = describer.Prepare(cloud.points_in_world, cloud.normals_in_world);
+    const size_t d = describer.dimension();
+    std::vector<float> rows(c.hypotheses_deg.size() * d);
+    describer.DescribeAll(prepared, c.hypotheses_deg, rows.data());
+    for (size_t k = 0; k < c.hypotheses_deg.size(); ++k) {
+      const std::vector<float> reference = ReferenceDescriptor(
+          c.options, cloud.points_in_world, cloud.normals_in_world, c.hypotheses_deg[k]);
+      const std::vector<float> fast(rows.begin() + k * d, rows.begin() + (k + 1) * d);
+      ExpectNear(fast, reference, 1e-5);
+      for (size_t i = 0; i < d; ++i) worst = std::max(worst, double(std::abs(fast[i] - reference[i])));
+    }
+  }
+  std::printf("largest |DescribeAll - ReferenceDescriptor|: %.3g\n", worst);
 }
 
 TEST(Descriptor, RotatingCloudAndHypothesisTogetherChangesNothing) {
