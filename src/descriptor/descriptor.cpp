@@ -10,6 +10,16 @@
 
 #include "core/error.h"
 
+// The kernels' loops over a template-constant number of face groups, unrolled so the projections
+// stay in registers (-O2 does not unroll them by itself).
+#if defined(__clang__)
+#define CYLHON_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define CYLHON_UNROLL _Pragma("GCC unroll 16")
+#else
+#define CYLHON_UNROLL
+#endif
+
 namespace cylhon {
 
 namespace {
@@ -42,10 +52,12 @@ inline double Atan2Inline(double y, double x) {
 struct CylinderCoordinates {
   double sectors, sectors_per_rad, rings_per_m, rings_per_m2, sections_per_m;
   bool equal_area_rings;
-  int radial_cuts, axial_cuts, azimuth_cuts;
+  int radial_cuts, axial_cuts;
+  int block_per_section;  // BlockIndex(0, 0, 1) = azimuth_cuts · radial_cuts
 
+  // BlockIndex(radial, 0, axial) into block_base[0, 2), the world sector into sector[0, 2).
   void Pair(const double* dx, const double* dy, const double* radius_squared, const double* z,
-            int32_t* radial, int32_t* axial, double* sector) const {
+            int32_t* block_base, double* sector) const {
 #if defined(__SSE2__)
     const auto select = [](__m128d mask, __m128d if_true, __m128d if_false) {
       return _mm_or_pd(_mm_and_pd(mask, if_true), _mm_andnot_pd(mask, if_false));
@@ -59,20 +71,33 @@ struct CylinderCoordinates {
     const __m128d r2 = _mm_loadu_pd(radius_squared);
     const __m128d ring = equal_area_rings ? _mm_mul_pd(r2, _mm_set1_pd(rings_per_m2))
                                           : _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(rings_per_m));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(radial),
-                     min_int(_mm_cvttpd_epi32(ring), _mm_set1_epi32(radial_cuts - 1)));
+    const __m128i radial = min_int(_mm_cvttpd_epi32(ring), _mm_set1_epi32(radial_cuts - 1));
     const __m128d section = _mm_mul_pd(_mm_loadu_pd(z), _mm_set1_pd(sections_per_m));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(axial),
-                     min_int(_mm_cvttpd_epi32(section), _mm_set1_epi32(axial_cuts - 1)));
+    const __m128i axial = min_int(_mm_cvttpd_epi32(section), _mm_set1_epi32(axial_cuts - 1));
+    if (block_per_section < (1 << 15) && axial_cuts <= (1 << 15)) {
+      // axial · block_per_section + radial: both factors are below 2^15, where pmaddwd's 16-bit
+      // product of each lane's low half is the whole product (the high halves are zero).
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(block_base),
+                       _mm_add_epi32(_mm_madd_epi16(axial, _mm_set1_epi32(block_per_section)),
+                                     radial));
+    } else {
+      alignas(16) int32_t r[4], a[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(r), radial);
+      _mm_store_si128(reinterpret_cast<__m128i*>(a), axial);
+      for (int j = 0; j < 2; ++j) block_base[j] = a[j] * block_per_section + r[j];
+    }
     // Atan2Inline(dy, dx).
     const __m128d x = _mm_loadu_pd(dx), y = _mm_loadu_pd(dy);
     const __m128d ax = _mm_andnot_pd(sign, x), ay = _mm_andnot_pd(sign, y);
+    // Where Atan2Inline selects, these forms give the same bits: swap ? ax : ay is min(ax, ay)
+    // and swap ? ay : ax is max(ax, ay) (equal values when they tie); subtracting or adding a
+    // masked-out +0 leaves a non-negative value as it is.
     const __m128d swap = _mm_cmpgt_pd(ay, ax);
-    const __m128d num = select(swap, ax, ay), den = select(swap, ay, ax);
+    const __m128d num = _mm_min_pd(ax, ay), den = _mm_max_pd(ax, ay);
     const __m128d origin = _mm_cmpeq_pd(den, zero);
     const __m128d big = _mm_cmpgt_pd(num, _mm_mul_pd(_mm_set1_pd(0.41421356237309503), den));
-    const __m128d u = _mm_div_pd(select(big, _mm_sub_pd(num, den), num),
-                                 select(big, _mm_add_pd(num, den), den));
+    const __m128d u = _mm_div_pd(_mm_sub_pd(num, _mm_and_pd(big, den)),
+                                 _mm_add_pd(den, _mm_and_pd(big, num)));
     const __m128d v = _mm_mul_pd(_mm_xor_pd(u, sign), u);
     const __m128d v2 = _mm_mul_pd(v, v), v4 = _mm_mul_pd(v2, v2), v8 = _mm_mul_pd(v4, v4);
     const auto term = [&](double a, double b) {
@@ -85,12 +110,11 @@ struct CylinderCoordinates {
         _mm_add_pd(_mm_add_pd(_mm_add_pd(p01, _mm_mul_pd(v2, p23)),
                               _mm_mul_pd(v4, _mm_add_pd(p45, _mm_mul_pd(v2, p67)))),
                    _mm_mul_pd(v8, p89));
-    __m128d angle =
-        _mm_add_pd(_mm_mul_pd(u, series), select(big, _mm_set1_pd(M_PI / 4), zero));
+    __m128d angle = _mm_add_pd(_mm_mul_pd(u, series), _mm_and_pd(big, _mm_set1_pd(M_PI / 4)));
     angle = select(swap, _mm_sub_pd(_mm_set1_pd(M_PI / 2), angle), angle);
     angle = select(_mm_cmplt_pd(x, zero), _mm_sub_pd(_mm_set1_pd(M_PI), angle), angle);
-    angle = select(_mm_cmplt_pd(y, zero), _mm_xor_pd(angle, sign), angle);
-    angle = select(origin, zero, angle);
+    angle = _mm_xor_pd(angle, _mm_and_pd(_mm_cmplt_pd(y, zero), sign));  // y < 0: −angle
+    angle = _mm_andnot_pd(origin, angle);                                // the origin: 0
     // The sector position, wrapped into [0, sectors) as the scalar code did.
     const __m128d cuts = _mm_set1_pd(sectors);
     __m128d position = _mm_mul_pd(angle, _mm_set1_pd(sectors_per_rad));
@@ -101,8 +125,9 @@ struct CylinderCoordinates {
     for (int j = 0; j < 2; ++j) {
       const double ring = equal_area_rings ? radius_squared[j] * rings_per_m2
                                            : std::sqrt(radius_squared[j]) * rings_per_m;
-      radial[j] = std::min(static_cast<int>(ring), radial_cuts - 1);
-      axial[j] = std::min(static_cast<int>(z[j] * sections_per_m), axial_cuts - 1);
+      const int radial = std::min(static_cast<int>(ring), radial_cuts - 1);
+      const int axial = std::min(static_cast<int>(z[j] * sections_per_m), axial_cuts - 1);
+      block_base[j] = axial * block_per_section + radial;
       double position = Atan2Inline(dy[j], dx[j]) * sectors_per_rad;  // [-A/2, A/2]
       if (position < 0) position += sectors;
       if (position >= sectors) position -= sectors;
@@ -111,6 +136,14 @@ struct CylinderCoordinates {
 #endif
   }
 };
+
+// Eigen's allFinite() of both: x − x is 0 for a finite x and NaN for ±inf and NaN, so the sum of
+// the six is NaN unless all six are finite (one test instead of six).
+inline bool Finite(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const float zero = ((a.x() - a.x()) + (a.y() - a.y())) + ((a.z() - a.z()) + (b.x() - b.x())) +
+                     ((b.y() - b.y()) + (b.z() - b.z()));
+  return zero == zero;
+}
 
 }  // namespace
 
@@ -270,85 +303,94 @@ void CylHon::Prepare(const std::vector<Eigen::Vector3f>& points_in_world,
                      const std::vector<Eigen::Vector3f>& normals_in_world,
                      PreparedCloud* cloud) const {
   CYLHON_CHECK(points_in_world.size() == normals_in_world.size());
-  PrepareAt(points_in_world, normals_in_world, CylinderAxisXY(points_in_world, normals_in_world),
-            cloud);
+  PrepareImpl(points_in_world, normals_in_world, nullptr, cloud);
 }
 
 void CylHon::PrepareAt(const std::vector<Eigen::Vector3f>& points_in_world,
                        const std::vector<Eigen::Vector3f>& normals_in_world,
                        const Eigen::Vector2d& axis_xy, PreparedCloud* cloud) const {
   CYLHON_CHECK(points_in_world.size() == normals_in_world.size());
-  cloud->axis_xy = axis_xy;
+  PrepareImpl(points_in_world, normals_in_world, &axis_xy, cloud);
+}
+
+void CylHon::PrepareImpl(const std::vector<Eigen::Vector3f>& points_in_world,
+                         const std::vector<Eigen::Vector3f>& normals_in_world,
+                         const Eigen::Vector2d* axis_xy, PreparedCloud* cloud) const {
   cloud->points_inside = cloud->points_outside = cloud->points_invalid = 0;
   const size_t n = points_in_world.size();
-  // Sized for every point and trimmed at the end: no reallocation, and a reused cloud keeps its
-  // memory.
-  cloud->block_base.resize(n);
-  cloud->world_sector.resize(n);
-  cloud->normals_xyz.resize(3 * n);
-  const double sectors = grid_.azimuth_cuts;
-  const double sectors_per_rad = 1.0 / grid_.sector_rad();
-  const double axis_x = cloud->axis_xy.x(), axis_y = cloud->axis_xy.y();
-  const double outer_squared = grid_.radius_m * grid_.radius_m;
-  const double rings_per_m = grid_.radial_cuts / grid_.radius_m;
-  const double rings_per_m2 = grid_.radial_cuts / outer_squared;
-  const double sections_per_m = grid_.axial_cuts / grid_.height_m;
-  // Pass 1: the valid points inside the cylinder, their offsets from the axis and heights kept in
-  // scratch (one spare slot: pass 2 takes two at a time). Pass 2: ring, section and azimuth, two
-  // points per SSE2 register (CylinderCoordinates).
-  thread_local std::vector<double> scratch;
-  scratch.resize(4 * (n + 1));
-  double* const offset_x = scratch.data();
-  double* const offset_y = offset_x + (n + 1);
-  double* const squared = offset_y + (n + 1);
-  double* const height = squared + (n + 1);
-  size_t inside = 0;
+  // Pass 1: the valid points (finite point and normal), and without `axis_xy` their centroid, as
+  // CylinderAxisXY sums it. Pass 2: those inside the cylinder, their offsets from the axis and
+  // heights kept in scratch. Pass 3: ring, section and azimuth, two points per SSE2 register
+  // (CylinderCoordinates; one spare slot everywhere, as it writes two at a time).
+  thread_local std::vector<int32_t> valid;
+  valid.resize(n);
+  size_t valid_count = 0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& point = points_in_world[i];
     const Eigen::Vector3f& normal = normals_in_world[i];
-    if (!point.allFinite() || !normal.allFinite()) {
-      ++cloud->points_invalid;
-      continue;
-    }
+    if (!Finite(point, normal)) continue;
+    if (axis_xy == nullptr) sum += point.head<2>().cast<double>();
+    valid[valid_count++] = static_cast<int32_t>(i);
+  }
+  cloud->points_invalid = static_cast<int>(n - valid_count);
+  if (axis_xy != nullptr) {
+    cloud->axis_xy = *axis_xy;
+  } else {
+    cloud->axis_xy = valid_count > 0 ? Eigen::Vector2d(sum / double(int64_t(valid_count)))
+                                     : Eigen::Vector2d::Zero();
+  }
+  // Sized for every point and trimmed at the end: no reallocation, and a reused cloud keeps its
+  // memory.
+  cloud->block_base.resize(valid_count + 1);
+  cloud->world_sector.resize(valid_count + 1);
+  cloud->normals_xyz.resize(3 * valid_count);
+  const double axis_x = cloud->axis_xy.x(), axis_y = cloud->axis_xy.y();
+  const double outer_squared = grid_.radius_m * grid_.radius_m;
+  thread_local std::vector<double> scratch;
+  scratch.resize(4 * (valid_count + 1));
+  double* const offset_x = scratch.data();
+  double* const offset_y = offset_x + (valid_count + 1);
+  double* const squared = offset_y + (valid_count + 1);
+  double* const height = squared + (valid_count + 1);
+  size_t inside = 0;
+  for (size_t v = 0; v < valid_count; ++v) {
+    const Eigen::Vector3f& point = points_in_world[valid[v]];
     const double dx = double(point.x()) - axis_x;
     const double dy = double(point.y()) - axis_y;
     // CylinderGrid::RadialIndex / AxialIndex with the divisions hoisted out of the loop.
     const double radius_squared = dx * dx + dy * dy;
     const double z = point.z();
-    if (!(radius_squared <= outer_squared) || !(z >= 0.0 && z <= grid_.height_m)) {
-      ++cloud->points_outside;
-      continue;
-    }
+    if (!(radius_squared <= outer_squared) || !(z >= 0.0 && z <= grid_.height_m)) continue;
     offset_x[inside] = dx;
     offset_y[inside] = dy;
     squared[inside] = radius_squared;
     height[inside] = z;
+    const Eigen::Vector3f& normal = normals_in_world[valid[v]];
     float* normal_out = cloud->normals_xyz.data() + 3 * inside;
     normal_out[0] = normal.x();
     normal_out[1] = normal.y();
     normal_out[2] = normal.z();
     ++inside;
   }
+  cloud->points_outside = static_cast<int>(valid_count - inside);
   offset_x[inside] = 1.0;  // the spare slot: a harmless point on the axis's +x side
   offset_y[inside] = squared[inside] = height[inside] = 0.0;
   CylinderCoordinates coordinates;
-  coordinates.sectors = sectors;
-  coordinates.sectors_per_rad = sectors_per_rad;
-  coordinates.rings_per_m = rings_per_m;
-  coordinates.rings_per_m2 = rings_per_m2;
-  coordinates.sections_per_m = sections_per_m;
+  coordinates.sectors = grid_.azimuth_cuts;
+  coordinates.sectors_per_rad = 1.0 / grid_.sector_rad();
+  coordinates.rings_per_m = grid_.radial_cuts / grid_.radius_m;
+  coordinates.rings_per_m2 = grid_.radial_cuts / outer_squared;
+  coordinates.sections_per_m = grid_.axial_cuts / grid_.height_m;
   coordinates.equal_area_rings = grid_.equal_area_rings;
   coordinates.radial_cuts = grid_.radial_cuts;
   coordinates.axial_cuts = grid_.axial_cuts;
-  coordinates.azimuth_cuts = grid_.azimuth_cuts;
+  coordinates.block_per_section = grid_.BlockIndex(0, 0, 1);
+  int32_t* block_base = cloud->block_base.data();
+  double* world_sector = cloud->world_sector.data();
   for (size_t i = 0; i < inside; i += 2) {
-    int32_t radial[2], axial[2];
-    double sector[2];
-    coordinates.Pair(offset_x + i, offset_y + i, squared + i, height + i, radial, axial, sector);
-    for (size_t j = 0; j < 2 && i + j < inside; ++j) {
-      cloud->block_base[i + j] = grid_.BlockIndex(radial[j], 0, axial[j]);
-      cloud->world_sector[i + j] = sector[j];
-    }
+    coordinates.Pair(offset_x + i, offset_y + i, squared + i, height + i, block_base + i,
+                     world_sector + i);
   }
   cloud->points_inside = static_cast<int>(inside);
   cloud->block_base.resize(inside);
@@ -454,14 +496,33 @@ inline void SectorsOf(double sector_of_world, const double* shifts, int count, i
 // Padding bins add zeros and are dropped by the normalisation. The bins accumulate in float (a
 // histogram that is L1-normalised next: float's 1e-7 relative rounding is far below anything a
 // classifier sees), each bin's sum in point order, as before.
-template <int kGroups, bool kPaired, bool kKlaser>
+// kHypotheses > 0: exactly that many hypotheses (the default 4), the loop over them unrolled and
+// their rotated faces held in registers; 0: args.hypotheses, read from memory.
+template <int kGroups, bool kPaired, bool kKlaser, int kHypotheses>
 void AccumulateAllBlocks(const PreparedCloud& cloud, const KernelArgs& args, float* histograms) {
   constexpr int kFaceFloats = 12 * kGroups;
   constexpr int kPadded = (kPaired ? 8 : 4) * kGroups;
+  constexpr int kHeld = kHypotheses > 0 ? kHypotheses : 1;
+  const int hypotheses = kHypotheses > 0 ? kHypotheses : args.hypotheses;
   const size_t n = cloud.block_base.size();
   const int32_t* block_base = cloud.block_base.data();
   const double* world_sector = cloud.world_sector.data();
   const float* normals = cloud.normals_xyz.data();
+  // The faces' x and y parts (z is the same for every hypothesis), held when kHypotheses > 0:
+  // locals, so the compiler need not reload them after each histogram store.
+  Float4 face_x[kHeld][kGroups], face_y[kHeld][kGroups], face_z[kGroups];
+  CYLHON_UNROLL
+  for (int g = 0; g < kGroups; ++g) face_z[g] = Float4::Load(args.faces + 12 * g + 8);
+  if (kHypotheses > 0) {
+    CYLHON_UNROLL
+    for (int k = 0; k < kHeld; ++k) {
+      CYLHON_UNROLL
+      for (int g = 0; g < kGroups; ++g) {
+        face_x[k][g] = Float4::Load(args.faces + k * kFaceFloats + 12 * g);
+        face_y[k][g] = Float4::Load(args.faces + k * kFaceFloats + 12 * g + 4);
+      }
+    }
+  }
   alignas(16) int32_t sectors[kChunk];
   for (size_t i = 0; i < n; ++i) {
     const float nx = normals[3 * i], ny = normals[3 * i + 1], nz = normals[3 * i + 2];
@@ -471,41 +532,49 @@ void AccumulateAllBlocks(const PreparedCloud& cloud, const KernelArgs& args, flo
       length = std::sqrt(nx * nx + ny * ny + nz * nz);
       threshold = args.neighbour_cos * length;
     }
+    // A hypothesis turns the faces about z, so nz · fz is the same product for every hypothesis.
+    Float4 z_part[kGroups];
+    CYLHON_UNROLL
+    for (int g = 0; g < kGroups; ++g) z_part[g] = z * face_z[g];
     float* const point_bins = histograms + size_t(block_base[i]) * kPadded;
-    SectorsOf(world_sector[i], args.shifts, args.hypotheses, args.azimuth_cuts, sectors);
-    {
-      for (int k = 0; k < args.hypotheses; ++k) {
-        float* bins = point_bins + args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
-        const float* face = args.faces + size_t(k) * kFaceFloats;
-        Float4 projection[kPaired ? 2 * kGroups : kGroups];
-        for (int g = 0; g < kGroups; ++g) {
-          const Float4 dot = x * Float4::Load(face + 12 * g) + y * Float4::Load(face + 12 * g + 4) +
-                             z * Float4::Load(face + 12 * g + 8);
-          projection[g] = dot.PositivePart();
-          if (kPaired) projection[kGroups + g] = dot.Negated().PositivePart();
+    SectorsOf(world_sector[i], args.shifts, hypotheses, args.azimuth_cuts, sectors);
+    CYLHON_UNROLL
+    for (int k = 0; k < hypotheses; ++k) {
+      float* bins = point_bins + args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
+      const float* face = args.faces + size_t(k) * kFaceFloats;
+      Float4 projection[kPaired ? 2 * kGroups : kGroups];
+      CYLHON_UNROLL
+      for (int g = 0; g < kGroups; ++g) {
+        const Float4 fx = kHypotheses > 0 ? face_x[k][g] : Float4::Load(face + 12 * g);
+        const Float4 fy = kHypotheses > 0 ? face_y[k][g] : Float4::Load(face + 12 * g + 4);
+        const Float4 dot = x * fx + y * fy + z_part[g];
+        projection[g] = dot.PositivePart();
+        if (kPaired) projection[kGroups + g] = dot.Negated().PositivePart();
+      }
+      if (kKlaser) {
+        constexpr int kVectors = kPaired ? 2 * kGroups : kGroups;
+        const Float4 t = Float4::Splat(threshold);
+        alignas(16) float p[kPadded];
+        CYLHON_UNROLL
+        for (int v = 0; v < kVectors; ++v) {
+          projection[v] = (projection[v] - t).PositivePart();
+          projection[v].Store(p + 4 * v);
         }
-        if (kKlaser) {
-          constexpr int kVectors = kPaired ? 2 * kGroups : kGroups;
-          const Float4 t = Float4::Splat(threshold);
-          alignas(16) float p[kPadded];
-          for (int v = 0; v < kVectors; ++v) {
-            projection[v] = (projection[v] - t).PositivePart();
-            projection[v].Store(p + 4 * v);
-          }
-          // The squared length in face order (a float sum's bits depend on its order).
-          float squared = 0;
-          for (int f = 0; f < args.face_count; ++f) {
-            const float q = p[args.bin_of_face[f]];
-            squared += q * q;
-          }
-          if (squared > 0) {
-            const Float4 scale = Float4::Splat(length / std::sqrt(squared));
-            for (int v = 0; v < kVectors; ++v) projection[v] = projection[v] * scale;
-          }
+        // The squared length in face order (a float sum's bits depend on its order).
+        float squared = 0;
+        for (int f = 0; f < args.face_count; ++f) {
+          const float q = p[args.bin_of_face[f]];
+          squared += q * q;
         }
-        for (int g = 0; g < (kPaired ? 2 * kGroups : kGroups); ++g) {
-          (Float4::Load(bins + 4 * g) + projection[g]).Store(bins + 4 * g);
+        if (squared > 0) {
+          const Float4 scale = Float4::Splat(length / std::sqrt(squared));
+          CYLHON_UNROLL
+          for (int v = 0; v < kVectors; ++v) projection[v] = projection[v] * scale;
         }
+      }
+      CYLHON_UNROLL
+      for (int g = 0; g < (kPaired ? 2 * kGroups : kGroups); ++g) {
+        (Float4::Load(bins + 4 * g) + projection[g]).Store(bins + 4 * g);
       }
     }
   }
@@ -515,9 +584,11 @@ template <int kGroups, bool kPaired>
 void AccumulateAllBlocks(bool klaser, const PreparedCloud& cloud, const KernelArgs& args,
                          float* histograms) {
   if (klaser) {
-    AccumulateAllBlocks<kGroups, kPaired, true>(cloud, args, histograms);
+    AccumulateAllBlocks<kGroups, kPaired, true, 0>(cloud, args, histograms);
+  } else if (args.hypotheses == 4) {
+    AccumulateAllBlocks<kGroups, kPaired, false, 4>(cloud, args, histograms);
   } else {
-    AccumulateAllBlocks<kGroups, kPaired, false>(cloud, args, histograms);
+    AccumulateAllBlocks<kGroups, kPaired, false, 0>(cloud, args, histograms);
   }
 }
 

@@ -101,6 +101,10 @@ class CylHon {
   const CylinderGrid& grid() const { return grid_; }
 
  private:
+  // Prepare (axis_xy null: the valid points' centroid, as CylinderAxisXY) and PrepareAt.
+  void PrepareImpl(const std::vector<Eigen::Vector3f>& points_in_world,
+                   const std::vector<Eigen::Vector3f>& normals_in_world,
+                   const Eigen::Vector2d* axis_xy, PreparedCloud* cloud) const;
   // DescribeAll for at most 8 hypotheses: one pass over the points.
   void DescribeChunk(const PreparedCloud& cloud, const double* hypotheses_deg, int hypotheses,
                      float* descriptors) const;

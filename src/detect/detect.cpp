@@ -79,11 +79,14 @@ FrameResult DetectFrame(const std::string& session, int frame,
     const CylHon describer(descriptor);
     const std::vector<double> hypotheses = HypothesisAngles(descriptor);
     const int dimension = describer.dimension();
-    std::vector<float> rows(hypotheses.size() * dimension);
-    std::vector<double> scores(hypotheses.size());
+    const size_t rows_per_candidate = hypotheses.size();
+    // Every hypothesis of every candidate of the frame described first (one pass each), then
+    // scored as one batch (an RBF model's matrix product reads its support vectors once).
+    std::vector<Detection> described;
+    std::vector<float> rows;
+    PreparedCloud prepared;
     for (const FrameCandidate& candidate : candidates) {
-      const PreparedCloud prepared =
-          describer.Prepare(candidate.cpc.points_in_world, candidate.cpc.normals_in_world);
+      describer.Prepare(candidate.cpc.points_in_world, candidate.cpc.normals_in_world, &prepared);
       if (prepared.points_inside < descriptor.min_points) continue;
       ++result.stats.candidates;
       Detection detection;
@@ -91,12 +94,19 @@ FrameResult DetectFrame(const std::string& session, int frame,
       detection.y_m = prepared.axis_xy.y();
       detection.points = prepared.points_inside;
       detection.score = -INFINITY;
-      // Every hypothesis described in one pass and scored as one batch.
-      describer.DescribeAll(prepared, hypotheses, rows.data());
-      scorer(rows.data(), static_cast<int>(hypotheses.size()), dimension, scores.data());
-      for (size_t k = 0; k < hypotheses.size(); ++k) {
-        if (scores[k] > detection.score) {
-          detection.score = scores[k];
+      described.push_back(detection);
+      rows.resize(described.size() * rows_per_candidate * dimension);
+      describer.DescribeAll(prepared, hypotheses,
+                            rows.data() + (described.size() - 1) * rows_per_candidate * dimension);
+    }
+    std::vector<double> scores(described.size() * rows_per_candidate);
+    if (!described.empty())
+      scorer(rows.data(), static_cast<int>(scores.size()), dimension, scores.data());
+    for (size_t c = 0; c < described.size(); ++c) {
+      Detection& detection = described[c];
+      for (size_t k = 0; k < rows_per_candidate; ++k) {
+        if (scores[c * rows_per_candidate + k] > detection.score) {
+          detection.score = scores[c * rows_per_candidate + k];
           detection.facing_deg = hypotheses[k];
         }
       }

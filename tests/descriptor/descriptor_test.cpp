@@ -136,6 +136,19 @@ Cloud CloudWithBoundaryPoints(uint64_t seed, const PropertyCase& c) {
       cloud.normals_in_world.push_back(Eigen::Vector3f(0.6f, -0.48f, 0.64f));
     }
   }
+  // Points and normals that are not finite (ignored and counted).
+  const Eigen::Vector3f good_point = cloud.points_in_world[0], good_normal(0, 0, 1);
+  for (float bad : {NAN, INFINITY, -INFINITY}) {
+    for (int coordinate = 0; coordinate < 3; ++coordinate) {
+      Eigen::Vector3f point = good_point, normal = good_normal;
+      point[coordinate] = bad;
+      cloud.points_in_world.push_back(point);
+      cloud.normals_in_world.push_back(good_normal);
+      normal[coordinate] = bad;
+      cloud.points_in_world.push_back(good_point);
+      cloud.normals_in_world.push_back(normal);
+    }
+  }
   return cloud;  // the added points move the centroid a little: they are near, not on, boundaries
 }
 
@@ -146,9 +159,19 @@ TEST(Descriptor, DescribeAllIsBitIdenticalToTheFormerKernel) {
     const Cloud cloud = CloudWithBoundaryPoints(seed++, c);
     const CylHon describer(c.options);
     const PreparedCloud prepared = describer.Prepare(cloud.points_in_world, cloud.normals_in_world);
+    const Eigen::Vector2d axis = CylinderAxisXY(cloud.points_in_world, cloud.normals_in_world);
+    EXPECT_EQ(prepared.axis_xy, axis);  // bit for bit
+    EXPECT_EQ(prepared.points_invalid, 18);
+    EXPECT_EQ(prepared.points_inside + prepared.points_outside + prepared.points_invalid,
+              static_cast<int>(cloud.points_in_world.size()));
+    // The scan's PrepareAt, at an axis off the centroid.
+    const Eigen::Vector2d shifted = axis + Eigen::Vector2d(0.07, -0.03);
+    PreparedCloud prepared_at;
+    describer.PrepareAt(cloud.points_in_world, cloud.normals_in_world, shifted, &prepared_at);
     const size_t d = describer.dimension();
-    std::vector<float> rows(c.hypotheses_deg.size() * d);
+    std::vector<float> rows(c.hypotheses_deg.size() * d), rows_at(rows.size());
     describer.DescribeAll(prepared, c.hypotheses_deg, rows.data());
+    describer.DescribeAll(prepared_at, c.hypotheses_deg, rows_at.data());
     for (size_t k = 0; k < c.hypotheses_deg.size(); ++k) {
       const std::vector<float> former = testing::FormerDescriptor(
           c.options, cloud.points_in_world, cloud.normals_in_world, c.hypotheses_deg[k]);
@@ -157,6 +180,11 @@ TEST(Descriptor, DescribeAllIsBitIdenticalToTheFormerKernel) {
       const std::vector<float> one = describer.Describe(prepared, c.hypotheses_deg[k]);
       EXPECT_EQ(std::memcmp(one.data(), former.data(), d * sizeof(float)), 0)
           << "hypothesis " << c.hypotheses_deg[k];
+      const std::vector<float> former_at =
+          testing::FormerDescriptor(c.options, cloud.points_in_world, cloud.normals_in_world,
+                                    c.hypotheses_deg[k], &shifted);
+      EXPECT_EQ(std::memcmp(rows_at.data() + k * d, former_at.data(), d * sizeof(float)), 0)
+          << "PrepareAt, hypothesis " << c.hypotheses_deg[k];
     }
   }
 }

@@ -34,14 +34,17 @@ inline double FormerAtan2(double y, double x) {
   return y < 0 ? -angle : angle;
 }
 
-/// \brief The former CylHon::Prepare + Describe of one cloud for `hypothesis_deg`.
+/// \brief The former CylHon::Prepare (or PrepareAt `axis`) + Describe of one cloud for
+/// `hypothesis_deg`.
 inline std::vector<float> FormerDescriptor(const DescriptorOptions& options,
                                            const std::vector<Eigen::Vector3f>& points_in_world,
                                            const std::vector<Eigen::Vector3f>& normals_in_world,
-                                           double hypothesis_deg) {
+                                           double hypothesis_deg,
+                                           const Eigen::Vector2d* axis = nullptr) {
   const CylinderGrid grid = options.grid();
   const Polyhedron polyhedron = MakePolyhedron(options.polyhedron);
-  const Eigen::Vector2d axis_xy = CylinderAxisXY(points_in_world, normals_in_world);
+  const Eigen::Vector2d axis_xy =
+      axis != nullptr ? *axis : CylinderAxisXY(points_in_world, normals_in_world);
   // Prepare.
   std::vector<int32_t> block_base;
   std::vector<double> world_sector;
