@@ -329,7 +329,20 @@ void CylHon::PrepareImpl(const std::vector<Eigen::Vector3f>& points_in_world,
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& point = points_in_world[i];
     const Eigen::Vector3f& normal = normals_in_world[i];
+#if defined(__SSE2__)
+    // Finite with one 4-float load of each (x, y, z and the next point's x, masked off; the last
+    // point, whose fourth float lies past the array, takes the scalar test).
+    if (i + 1 < n) {
+      const __m128 xyz = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+      const __m128 p = _mm_loadu_ps(point.data()), q = _mm_loadu_ps(normal.data());
+      const __m128 zeros = _mm_and_ps(_mm_add_ps(_mm_sub_ps(p, p), _mm_sub_ps(q, q)), xyz);
+      if (_mm_movemask_ps(_mm_cmpunord_ps(zeros, zeros)) != 0) continue;
+    } else if (!Finite(point, normal)) {
+      continue;
+    }
+#else
     if (!Finite(point, normal)) continue;
+#endif
     if (axis_xy == nullptr) sum += point.head<2>().cast<double>();
     valid[valid_count++] = static_cast<int32_t>(i);
   }
