@@ -463,6 +463,9 @@ struct KernelArgs {
   const float* faces;             // per hypothesis kGroups × {x[4], y[4], z[4]}, 16-byte aligned
   const double* shifts;           // per hypothesis (at most kChunk), then one 0
   const int32_t* sector_offsets;  // [k · azimuth_cuts + sector]: where hypothesis k's sector starts
+  const int32_t* hypothesis_offsets;  // [k]: where hypothesis k's histogram starts, then one 0
+  int32_t sector_stride;              // floats from one sector's blocks to the next's
+  bool small_grid;  // azimuth_cuts and sector_stride below 2^15 (OffsetsOf's pmaddwd)
   int hypotheses;
   int azimuth_cuts;
   int face_count;
@@ -496,6 +499,36 @@ inline void SectorsOf(double sector_of_world, const double* shifts, int count, i
     sectors[k] = std::min(static_cast<int>(sector_pos), azimuth_cuts - 1);
   }
 #endif
+}
+
+// Where each hypothesis' bins of one point lie from the point's block_base bins: the hypothesis'
+// histogram plus its sector (SectorsOf) times sector_stride. With SSE2 and a small grid the
+// product is pmaddwd's (both factors below 2^15, the high halves zero), two hypotheses at once;
+// else the table sector_offsets.
+inline void OffsetsOf(double sector_of_world, const KernelArgs& args, int count,
+                      int32_t* offsets) {
+#if defined(__SSE2__)
+  if (args.small_grid) {
+    const __m128d world = _mm_set1_pd(sector_of_world);
+    const __m128d cuts = _mm_set1_pd(args.azimuth_cuts);
+    const __m128i cuts_int = _mm_set1_epi32(args.azimuth_cuts);
+    const __m128i stride = _mm_set1_epi32(args.sector_stride);
+    for (int k = 0; k < count; k += 2) {
+      __m128d pos = _mm_sub_pd(world, _mm_loadu_pd(args.shifts + k));
+      pos = _mm_add_pd(pos, _mm_and_pd(_mm_cmplt_pd(pos, _mm_setzero_pd()), cuts));
+      __m128i sector = _mm_cvttpd_epi32(pos);
+      sector = _mm_add_epi32(sector, _mm_cmpeq_epi32(sector, cuts_int));
+      const __m128i offset = _mm_add_epi32(
+          _mm_madd_epi16(sector, stride),
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(args.hypothesis_offsets + k)));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(offsets + k), offset);
+    }
+    return;
+  }
+#endif
+  alignas(16) int32_t sectors[kChunk];
+  SectorsOf(sector_of_world, args.shifts, count, args.azimuth_cuts, sectors);
+  for (int k = 0; k < count; ++k) offsets[k] = args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
 }
 
 // eq. 5 + 7 for every point and every hypothesis in one pass (a point's data is read once; the
@@ -536,7 +569,7 @@ void AccumulateAllBlocks(const PreparedCloud& cloud, const KernelArgs& args, flo
       }
     }
   }
-  alignas(16) int32_t sectors[kChunk];
+  alignas(16) int32_t offsets[kChunk];
   for (size_t i = 0; i < n; ++i) {
     const float nx = normals[3 * i], ny = normals[3 * i + 1], nz = normals[3 * i + 2];
     const Float4 x = Float4::Splat(nx), y = Float4::Splat(ny), z = Float4::Splat(nz);
@@ -550,10 +583,10 @@ void AccumulateAllBlocks(const PreparedCloud& cloud, const KernelArgs& args, flo
     CYLHON_UNROLL
     for (int g = 0; g < kGroups; ++g) z_part[g] = z * face_z[g];
     float* const point_bins = histograms + size_t(block_base[i]) * kPadded;
-    SectorsOf(world_sector[i], args.shifts, hypotheses, args.azimuth_cuts, sectors);
+    OffsetsOf(world_sector[i], args, hypotheses, offsets);
     CYLHON_UNROLL
     for (int k = 0; k < hypotheses; ++k) {
-      float* bins = point_bins + args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
+      float* bins = point_bins + offsets[k];
       const float* face = args.faces + size_t(k) * kFaceFloats;
       Float4 projection[kPaired ? 2 * kGroups : kGroups];
       CYLHON_UNROLL
@@ -671,6 +704,13 @@ void CylHon::DescribeChunk(const PreparedCloud& cloud, const double* hypotheses_
   args.faces = faces_in_world;
   args.shifts = shifts;
   args.sector_offsets = sector_offsets.data();
+  int32_t hypothesis_offsets[kChunk + 1] = {};
+  for (int k = 0; k < hypotheses; ++k)
+    hypothesis_offsets[k] = static_cast<int32_t>(k * histogram_floats);
+  args.hypothesis_offsets = hypothesis_offsets;
+  const size_t sector_stride = size_t(grid_.radial_cuts) * bins_per_block_;
+  args.sector_stride = static_cast<int32_t>(sector_stride);
+  args.small_grid = azimuth_cuts < (1 << 15) && sector_stride < (1 << 15);
   args.hypotheses = hypotheses;
   args.azimuth_cuts = azimuth_cuts;
   args.face_count = faces;
