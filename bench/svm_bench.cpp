@@ -76,7 +76,8 @@ void BM_SvmLibsvm(benchmark::State& state) {
     benchmark::DoNotOptimize(scores.data());
   }
   state.counters["support_vectors"] = setup.model.support_vectors();
-  state.counters["rows/s"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_SvmMatrix(benchmark::State& state) {
@@ -88,19 +89,23 @@ void BM_SvmMatrix(benchmark::State& state) {
     benchmark::DoNotOptimize(scores.data());
   }
   state.counters["support_vectors"] = setup.model.support_vectors();
-  state.counters["rows/s"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rows/s"] =
+      benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate);
   // Both paths again on the same rows, alternating, best of 5 each: the ratio of this run.
   using Clock = std::chrono::steady_clock;
   double best_libsvm = INFINITY, best_matrix = INFINITY, difference = 0;
   for (int repeat = 0; repeat < 5; ++repeat) {
     Clock::time_point start = Clock::now();
     LibsvmScores(setup, count, reference.data());
-    best_libsvm = std::min(best_libsvm, std::chrono::duration<double>(Clock::now() - start).count());
+    best_libsvm =
+        std::min(best_libsvm, std::chrono::duration<double>(Clock::now() - start).count());
     start = Clock::now();
     setup.model.Scores(setup.rows.data(), count, setup.dimension, scores.data());
-    best_matrix = std::min(best_matrix, std::chrono::duration<double>(Clock::now() - start).count());
+    best_matrix =
+        std::min(best_matrix, std::chrono::duration<double>(Clock::now() - start).count());
   }
-  for (int r = 0; r < count; ++r) difference = std::max(difference, std::abs(scores[r] - reference[r]));
+  for (int r = 0; r < count; ++r)
+    difference = std::max(difference, std::abs(scores[r] - reference[r]));
   state.counters["speedup_vs_libsvm"] = best_libsvm / best_matrix;
   state.counters["max_abs_P_diff"] = difference;
 }

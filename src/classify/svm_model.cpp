@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>

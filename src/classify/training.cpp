@@ -144,8 +144,8 @@ GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>&
         held_out_rows.insert(held_out_rows.end(), set.Row(rows[i]),
                              set.Row(rows[i]) + set.dimension);
       std::vector<double> values(test_items.size());
-      model.DecisionValues(held_out_rows.data(), static_cast<int>(test_items.size()),
-                           set.dimension, values.data());
+      model.DecisionValues(held_out_rows.data(), static_cast<int>(test_items.size()), set.dimension,
+                           values.data());
       for (size_t k = 0; k < test_items.size(); ++k) held_out_values[test_items[k]] = values[k];
     }
     point->criterion = options.criterion == GridCriterion::kAuc

@@ -105,12 +105,11 @@ int RunDetect(const CommandContext& context) {
     model.Scores(rows, count, dimension, scores);
   };
   if (!first_pass.empty()) {
-    scorer = FirstPassScorer(
-        CylinderBatchScorer([&first_pass](const float* rows, int count, int dimension,
-                                          double* scores) {
-          first_pass.Scores(rows, count, dimension, scores);
-        }),
-        scan.first_pass_min_score, scorer);
+    scorer = FirstPassScorer(CylinderBatchScorer([&first_pass](const float* rows, int count,
+                                                               int dimension, double* scores) {
+                               first_pass.Scores(rows, count, dimension, scores);
+                             }),
+                             scan.first_pass_min_score, scorer);
   }
   spdlog::info("detect: {} with calibration {}, model {}, method {}", recording, calibration_path,
                model_path, DetectMethodName(method));

@@ -77,9 +77,9 @@ struct CylinderCoordinates {
     if (block_per_section < (1 << 15) && axial_cuts <= (1 << 15)) {
       // axial · block_per_section + radial: both factors are below 2^15, where pmaddwd's 16-bit
       // product of each lane's low half is the whole product (the high halves are zero).
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(block_base),
-                       _mm_add_epi32(_mm_madd_epi16(axial, _mm_set1_epi32(block_per_section)),
-                                     radial));
+      _mm_storel_epi64(
+          reinterpret_cast<__m128i*>(block_base),
+          _mm_add_epi32(_mm_madd_epi16(axial, _mm_set1_epi32(block_per_section)), radial));
     } else {
       alignas(16) int32_t r[4], a[4];
       _mm_store_si128(reinterpret_cast<__m128i*>(r), radial);
@@ -96,8 +96,8 @@ struct CylinderCoordinates {
     const __m128d num = _mm_min_pd(ax, ay), den = _mm_max_pd(ax, ay);
     const __m128d origin = _mm_cmpeq_pd(den, zero);
     const __m128d big = _mm_cmpgt_pd(num, _mm_mul_pd(_mm_set1_pd(0.41421356237309503), den));
-    const __m128d u = _mm_div_pd(_mm_sub_pd(num, _mm_and_pd(big, den)),
-                                 _mm_add_pd(den, _mm_and_pd(big, num)));
+    const __m128d u =
+        _mm_div_pd(_mm_sub_pd(num, _mm_and_pd(big, den)), _mm_add_pd(den, _mm_and_pd(big, num)));
     const __m128d v = _mm_mul_pd(_mm_xor_pd(u, sign), u);
     const __m128d v2 = _mm_mul_pd(v, v), v4 = _mm_mul_pd(v2, v2), v8 = _mm_mul_pd(v4, v4);
     const auto term = [&](double a, double b) {
@@ -264,7 +264,8 @@ CylHon::CylHon(const DescriptorOptions& options)
   dimension_ = options.dimension();
   CYLHON_CHECK(dimension_ == grid_.blocks() * polyhedron_.faces());
   // The histograms' bin layout (AccumulateAllBlocks): when every face has its exact antipode, one
-  // face of each pair in groups of 4, then the antipodes in the same slots; else the faces in order.
+  // face of each pair in groups of 4, then the antipodes in the same slots; else the faces in
+  // order.
   const int faces = polyhedron_.faces();
   std::vector<int> antipode(faces, -1);
   for (int f = 0; f < faces; ++f)
@@ -505,8 +506,7 @@ inline void SectorsOf(double sector_of_world, const double* shifts, int count, i
 // histogram plus its sector (SectorsOf) times sector_stride. With SSE2 and a small grid the
 // product is pmaddwd's (both factors below 2^15, the high halves zero), two hypotheses at once;
 // else the table sector_offsets.
-inline void OffsetsOf(double sector_of_world, const KernelArgs& args, int count,
-                      int32_t* offsets) {
+inline void OffsetsOf(double sector_of_world, const KernelArgs& args, int count, int32_t* offsets) {
 #if defined(__SSE2__)
   if (args.small_grid) {
     const __m128d world = _mm_set1_pd(sector_of_world);
@@ -528,7 +528,8 @@ inline void OffsetsOf(double sector_of_world, const KernelArgs& args, int count,
 #endif
   alignas(16) int32_t sectors[kChunk];
   SectorsOf(sector_of_world, args.shifts, count, args.azimuth_cuts, sectors);
-  for (int k = 0; k < count; ++k) offsets[k] = args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
+  for (int k = 0; k < count; ++k)
+    offsets[k] = args.sector_offsets[k * args.azimuth_cuts + sectors[k]];
 }
 
 // eq. 5 + 7 for every point and every hypothesis in one pass (a point's data is read once; the
@@ -663,8 +664,8 @@ void CylHon::DescribeAll(const PreparedCloud& cloud, const std::vector<double>& 
   }
 }
 
-void CylHon::DescribeChunk(const PreparedCloud& cloud, const double* hypotheses_deg,
-                           int hypotheses, float* descriptors) const {
+void CylHon::DescribeChunk(const PreparedCloud& cloud, const double* hypotheses_deg, int hypotheses,
+                           float* descriptors) const {
   const int faces = polyhedron_.faces();
   const int azimuth_cuts = grid_.azimuth_cuts;
   const double sectors = azimuth_cuts;

@@ -182,8 +182,7 @@ CylinderScorer FirstPassScorer(CylinderScorer cheap, double min_cheap_score, Cyl
 
 CylinderBatchScorer RowByRow(CylinderScorer scorer) {
   if (!scorer) return nullptr;
-  return [scorer = std::move(scorer)](const float* rows, int count, int dimension,
-                                      double* scores) {
+  return [scorer = std::move(scorer)](const float* rows, int count, int dimension, double* scores) {
     for (int r = 0; r < count; ++r) scores[r] = scorer(rows + size_t(r) * dimension, dimension);
   };
 }

@@ -112,7 +112,8 @@ std::vector<PropertyCase> PropertyCases() {
           c.options.hypotheses = hypotheses;
           if (equal_area) c.options.azimuth_cuts = 6;  // a non-default grid too
           c.hypotheses_deg = HypothesisAngles(c.options);
-          if (hypotheses == 7) c.hypotheses_deg.insert(c.hypotheses_deg.end(), {-45.0, 359.9, 37.5});
+          if (hypotheses == 7)
+            c.hypotheses_deg.insert(c.hypotheses_deg.end(), {-45.0, 359.9, 37.5});
           c.name = PolyhedronName(kind) + (klaser ? " klaser" : "") +
                    (equal_area ? " equal-area" : "") + " " + std::to_string(hypotheses) + " hyp";
           cases.push_back(c);
@@ -180,9 +181,8 @@ TEST(Descriptor, DescribeAllIsBitIdenticalToTheFormerKernel) {
       const std::vector<float> one = describer.Describe(prepared, c.hypotheses_deg[k]);
       EXPECT_EQ(std::memcmp(one.data(), former.data(), d * sizeof(float)), 0)
           << "hypothesis " << c.hypotheses_deg[k];
-      const std::vector<float> former_at =
-          testing::FormerDescriptor(c.options, cloud.points_in_world, cloud.normals_in_world,
-                                    c.hypotheses_deg[k], &shifted);
+      const std::vector<float> former_at = testing::FormerDescriptor(
+          c.options, cloud.points_in_world, cloud.normals_in_world, c.hypotheses_deg[k], &shifted);
       EXPECT_EQ(std::memcmp(rows_at.data() + k * d, former_at.data(), d * sizeof(float)), 0)
           << "PrepareAt, hypothesis " << c.hypotheses_deg[k];
     }
@@ -207,7 +207,8 @@ TEST(Descriptor, DescribeAllIsWithinRoundingOfTheReference) {
           c.options, cloud.points_in_world, cloud.normals_in_world, c.hypotheses_deg[k]);
       const std::vector<float> fast(rows.begin() + k * d, rows.begin() + (k + 1) * d);
       ExpectNear(fast, reference, 1e-5);
-      for (size_t i = 0; i < d; ++i) worst = std::max(worst, double(std::abs(fast[i] - reference[i])));
+      for (size_t i = 0; i < d; ++i)
+        worst = std::max(worst, double(std::abs(fast[i] - reference[i])));
     }
   }
   std::printf("largest |DescribeAll - ReferenceDescriptor|: %.3g\n", worst);
