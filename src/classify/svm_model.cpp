@@ -129,9 +129,14 @@ struct SvmModel::Impl {
     rbf_coef.resize(0);
     if (model->param.kernel_type != RBF) return;
     int dimension = 0;
-    for (int sv = 0; sv < model->l; ++sv)
-      for (const svm_node* node = model->SV[sv]; node->index != -1; ++node)
+    for (int sv = 0; sv < model->l; ++sv) {
+      for (const svm_node* node = model->SV[sv]; node->index != -1; ++node) {
+        // An index below 1 (not written by cylhon, nor by libsvm's tools from 1-based data) has no
+        // column: such a model keeps libsvm's own evaluation.
+        if (node->index < 1) return;
         dimension = std::max(dimension, node->index);
+      }
+    }
     rbf_sv.setZero(model->l, dimension);
     rbf_sv_squared.resize(model->l);
     rbf_coef.resize(model->l);
