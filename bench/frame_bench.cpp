@@ -117,8 +117,10 @@ void WholeFrame(benchmark::State& state, const BenchFrame& frame, DetectMethod m
   const DescriptorOptions descriptor;
   const ScanOptions scan;
   const SvmModel& model = ShippedModel();
-  const CylinderScorer scorer = [&model](const float* row, int dimension) {
-    return model.Score(row, dimension);
+  // As `cylhon detect` scores: batches through the support vectors as one matrix (SvmModel::Scores).
+  const CylinderBatchScorer scorer = [&model](const float* rows, int count, int dimension,
+                                              double* scores) {
+    model.Scores(rows, count, dimension, scores);
   };
   FrameDetectReport total;
   size_t detections = 0;

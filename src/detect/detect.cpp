@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,7 +60,7 @@ FrameResult DetectFrame(const std::string& session, int frame,
                         const std::vector<OrganizedView>& views, const Calibration& calibration,
                         const ReconstructOptions& reconstruct, const DescriptorOptions& descriptor,
                         const ScanOptions& scan, DetectMethod method,
-                        const CylinderScorer& scorer) {
+                        const CylinderBatchScorer& scorer) {
   FrameResult result;
   result.stats.frames = 1;
   const double start = ThreadCpuSeconds();
@@ -82,15 +83,23 @@ FrameResult DetectFrame(const std::string& session, int frame,
   return result;
 }
 
-// The clusters method: each candidate described at its centroid with every hypothesis, the best
-// hypothesis its score and facing.
+// The clusters method: each candidate described at its centroid with every hypothesis (on
+// `threads` threads), the best hypothesis its score and facing. The rows are scored in batches of
+// kClusterCandidatesPerBatch candidates (an RBF model's matrix product reads its support vectors
+// once per batch); the batches are fixed by the candidates alone, so the scores do not depend on
+// `threads`.
+constexpr size_t kClusterCandidatesPerBatch = 4;
+
 std::vector<Detection> DetectClusters(const std::vector<FrameCandidate>& candidates,
                                       const DescriptorOptions& descriptor, const ScanOptions& scan,
-                                      const CylinderScorer& scorer, int threads,
+                                      const CylinderBatchScorer& scorer, int threads,
                                       FrameDetectReport* report) {
   const CylHon describer(descriptor);
   const std::vector<double> hypotheses = HypothesisAngles(descriptor);
-  std::vector<std::optional<Detection>> scored(candidates.size());
+  const size_t per_candidate = hypotheses.size();
+  const size_t dimension = size_t(describer.dimension());
+  std::vector<std::optional<Detection>> described(candidates.size());
+  std::vector<float> rows(candidates.size() * per_candidate * dimension);
   ParallelFor(candidates.size(), threads, [&](size_t c) {
     const PreparedCloud prepared =
         describer.Prepare(candidates[c].cpc.points_in_world, candidates[c].cpc.normals_in_world);
@@ -100,23 +109,39 @@ std::vector<Detection> DetectClusters(const std::vector<FrameCandidate>& candida
     detection.y_m = prepared.axis_xy.y();
     detection.points = prepared.points_inside;
     detection.score = -INFINITY;
-    std::vector<float> row(describer.dimension());
-    for (double hypothesis_deg : hypotheses) {
-      describer.Describe(prepared, hypothesis_deg, row.data());
-      const double score = scorer(row.data(), describer.dimension());
-      if (score > detection.score) {
-        detection.score = score;
-        detection.facing_deg = hypothesis_deg;
-      }
+    describer.DescribeAll(prepared, hypotheses, rows.data() + c * per_candidate * dimension);
+    described[c] = detection;
+  });
+  // The described candidates' rows, packed in candidate order, then scored batch by batch.
+  std::vector<size_t> kept;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    if (!described[c]) continue;
+    if (kept.size() != c) {
+      std::copy_n(rows.data() + c * per_candidate * dimension, per_candidate * dimension,
+                  rows.data() + kept.size() * per_candidate * dimension);
     }
-    scored[c] = detection;
+    kept.push_back(c);
+  }
+  std::vector<double> scores(kept.size() * per_candidate);
+  const size_t batches = (kept.size() + kClusterCandidatesPerBatch - 1) / kClusterCandidatesPerBatch;
+  ParallelFor(batches, threads, [&](size_t b) {
+    const size_t first = b * kClusterCandidatesPerBatch;
+    const size_t count = std::min(kClusterCandidatesPerBatch, kept.size() - first) * per_candidate;
+    scorer(rows.data() + first * per_candidate * dimension, static_cast<int>(count),
+           static_cast<int>(dimension), scores.data() + first * per_candidate);
   });
   std::vector<Detection> found;
-  for (const auto& detection : scored) {
-    if (!detection) continue;
+  for (size_t k = 0; k < kept.size(); ++k) {
+    Detection detection = *described[kept[k]];
+    for (size_t h = 0; h < per_candidate; ++h) {
+      if (scores[k * per_candidate + h] > detection.score) {
+        detection.score = scores[k * per_candidate + h];
+        detection.facing_deg = hypotheses[h];
+      }
+    }
     ++report->candidates;
-    report->rows_scored += hypotheses.size();
-    if (detection->score >= scan.min_score) found.push_back(*detection);
+    report->rows_scored += per_candidate;
+    if (detection.score >= scan.min_score) found.push_back(detection);
   }
   return found;
 }
@@ -135,8 +160,9 @@ std::vector<Detection> DetectInFrame(const std::vector<OrganizedView>& views,
                                      const Calibration& calibration,
                                      const ReconstructOptions& reconstruct,
                                      const DescriptorOptions& descriptor, const ScanOptions& scan,
-                                     DetectMethod method, const CylinderScorer& scorer, int threads,
-                                     FrameDetectReport* report, OrientedCloud* remaining) {
+                                     DetectMethod method, const CylinderBatchScorer& scorer,
+                                     int threads, FrameDetectReport* report,
+                                     OrientedCloud* remaining) {
   CYLHON_CHECK(method != DetectMethod::kPclPeople);
   CYLHON_CHECK(scorer);
   FrameDetectReport local;
@@ -165,6 +191,16 @@ std::vector<DetectionRow> DetectInRecording(
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
     const CylinderScorer& scorer, const Shard& shard, DetectStats* stats,
+    const DetectedFrameSink& on_frame, int threads) {
+  return DetectInRecording(recording_dir, calibration, calibration_name, reconstruct, descriptor,
+                           scan, method, RowByRow(scorer), shard, stats, on_frame, threads);
+}
+
+std::vector<DetectionRow> DetectInRecording(
+    const std::string& recording_dir, const Calibration& calibration,
+    const std::string& calibration_name, const ReconstructOptions& reconstruct,
+    const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
+    const CylinderBatchScorer& scorer, const Shard& shard, DetectStats* stats,
     const DetectedFrameSink& on_frame, int threads) {
   if (method == DetectMethod::kPclPeople) {
     return MergeKinects(DetectPclPeopleEachKinect(recording_dir, calibration, calibration_name,

@@ -90,7 +90,7 @@ std::vector<Detection> DetectInFrame(const std::vector<OrganizedView>& views,
                                      const Calibration& calibration,
                                      const ReconstructOptions& reconstruct,
                                      const DescriptorOptions& descriptor, const ScanOptions& scan,
-                                     DetectMethod method, const CylinderScorer& scorer,
+                                     DetectMethod method, const CylinderBatchScorer& scorer,
                                      int threads = 1, FrameDetectReport* report = nullptr,
                                      OrientedCloud* remaining = nullptr);
 
@@ -109,6 +109,14 @@ std::vector<DetectionRow> DetectInRecording(
     const std::string& calibration_name, const ReconstructOptions& reconstruct,
     const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
     const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
+    const DetectedFrameSink& on_frame = nullptr, int threads = 1);
+/// \brief The same with a batch scorer (e.g. SvmModel::Scores): a scan scores its cells'
+/// hypotheses kScanCellsPerBatch cells at a time, the clusters each candidate's hypotheses at once.
+std::vector<DetectionRow> DetectInRecording(
+    const std::string& recording_dir, const Calibration& calibration,
+    const std::string& calibration_name, const ReconstructOptions& reconstruct,
+    const DescriptorOptions& descriptor, const ScanOptions& scan, DetectMethod method,
+    const CylinderBatchScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
     const DetectedFrameSink& on_frame = nullptr, int threads = 1);
 
 /// \brief PCL's people detections of every Kinect of every frame the shard owns (as
