@@ -42,7 +42,7 @@ std::string SimulatedRecording(const std::string& kind) {
       fs::temp_directory_path() / ("cylhon_frame_bench_" + kind + "_" + std::string(GitCommit()));
   if (fs::exists(out / "recording.ini")) return out.string();
   Config config =
-      Config::Load(std::string(CYLHON_DATA_DIR) + "/../configs/datasets/" + kind + ".ini");
+      Config::Load(std::string(CYLHON_SOURCE_DIR) + "/configs/datasets/" + kind + ".ini");
   config.Set("dataset.human_captures=1");
   config.Set("dataset.object_captures=0");
   const std::string cache = DefaultAssetCache();
@@ -171,7 +171,7 @@ void BM_WholeFrameCrowd_2threads(benchmark::State& state) {
 // The same with configs/realtime.ini (RANSAC searched on at most 1000 points instead of 5000).
 const ReconstructOptions& Realtime() {
   static const ReconstructOptions options = ReconstructOptionsBinding().Parse(
-      Config::Load(std::string(CYLHON_DATA_DIR) + "/../configs/realtime.ini"));
+      Config::Load(std::string(CYLHON_SOURCE_DIR) + "/configs/realtime.ini"));
   return options;
 }
 void BM_WholeFrameRealtime_1thread(benchmark::State& state) {

@@ -45,7 +45,9 @@ bool EdgeNormal(const OrganizedView& view, int u, int v, int radius_px, double m
   const Eigen::Vector3f& centre = view.points_in_camera[static_cast<size_t>(v) * view.width + u];
   const float tolerance_m = static_cast<float>(max_depth_change) * centre.z();
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-  Eigen::Matrix3f sum_outer = Eigen::Matrix3f::Zero();
+  // The outer products' six distinct sums (xx, xy, xz, yy, yz, zz): l_i·l_j and l_j·l_i are the same
+  // float, so the symmetric matrix built from them is the one the nine sums would give.
+  float xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   int count = 0;
   for (int dv = -radius_px; dv <= radius_px; ++dv) {
     const int row = v + dv;
@@ -57,11 +59,18 @@ bool EdgeNormal(const OrganizedView& view, int u, int v, int radius_px, double m
       if (!IsFinite(point) || std::abs(point.z() - centre.z()) > tolerance_m) continue;
       const Eigen::Vector3f local = point - centre;  // centred on the pixel: no cancellation
       sum += local;
-      sum_outer += local * local.transpose();
+      xx += local.x() * local.x();
+      xy += local.x() * local.y();
+      xz += local.x() * local.z();
+      yy += local.y() * local.y();
+      yz += local.y() * local.z();
+      zz += local.z() * local.z();
       ++count;
     }
   }
   if (count < 3) return false;
+  Eigen::Matrix3f sum_outer;
+  sum_outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   const Eigen::Vector3f mean = sum / static_cast<float>(count);
   const Eigen::Matrix3f covariance = sum_outer / static_cast<float>(count) - mean * mean.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver;

@@ -226,24 +226,29 @@ std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f
   };
   const int nx = cell_of(high.x(), low.x()) + 1, ny = cell_of(high.y(), low.y()) + 1,
             nz = cell_of(high.z(), low.z()) + 1;
-  // Points sorted by cell (counting sort), so each cell's points are one range.
+  // Each cell's points as a chained list (first point of the cell, next point of each point): a
+  // dense table over the cells of the points' bounding box, or a hash table when that box holds
+  // too many cells for a table.
+  const int64_t cells = int64_t(nx) * ny * nz;
+  const bool dense = cells <= 16 * int64_t(n) + (1 << 20);
   std::vector<int64_t> cell_of_point(n);
-  std::unordered_map<int64_t, std::pair<int, int>> range;  // cell -> [first, last) in `order`
-  range.reserve(size_t(n));
-  for (int i = 0; i < n; ++i) {
+  std::vector<int> first_of_cell(dense ? size_t(cells) : 0, -1);
+  std::unordered_map<int64_t, int> first_of_sparse_cell;
+  if (!dense) first_of_sparse_cell.reserve(size_t(n));
+  std::vector<int> next_in_cell(n, -1);
+  for (int i = n - 1; i >= 0; --i) {
     const int64_t cell = (int64_t(cell_of(points[i].z(), low.z())) * ny +
                           cell_of(points[i].y(), low.y())) * nx + cell_of(points[i].x(), low.x());
     cell_of_point[i] = cell;
-    ++range[cell].second;
+    int& first = dense ? first_of_cell[size_t(cell)] : first_of_sparse_cell.try_emplace(cell, -1).first->second;
+    next_in_cell[i] = first;
+    first = i;
   }
-  int next = 0;
-  for (auto& [cell, first_last] : range) {
-    const int count = first_last.second;
-    first_last = {next, next};
-    next += count;
-  }
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i) order[range[cell_of_point[i]].second++] = i;
+  const auto first_in = [&](int64_t cell) {
+    if (dense) return first_of_cell[size_t(cell)];
+    const auto found = first_of_sparse_cell.find(cell);
+    return found == first_of_sparse_cell.end() ? -1 : found->second;
+  };
 
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -256,10 +261,8 @@ std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f
         if (y + dy < 0 || y + dy >= ny) continue;
         for (int64_t dx = -1; dx <= 1; ++dx) {
           if (x + dx < 0 || x + dx >= nx) continue;
-          const auto found = range.find(((z + dz) * ny + (y + dy)) * nx + (x + dx));
-          if (found == range.end()) continue;
-          for (int slot = found->second.first; slot < found->second.second; ++slot) {
-            const int j = order[slot];
+          for (int j = first_in(((z + dz) * ny + (y + dy)) * nx + (x + dx)); j >= 0;
+               j = next_in_cell[j]) {
             if (j <= i) continue;  // each pair once
             const Eigen::Vector3f d = points[j] - points[i];
             const float squared = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
