@@ -93,11 +93,13 @@ def main():
     if not reports:
         sys.exit(f"bench_summary: no *_bench.json in {sys.argv[1]}")
     context = next(iter(reports.values())).get("context", {})
+    commit_path = os.path.join(sys.argv[1], "commit.txt")
+    commit = open(commit_path).read().strip() if os.path.exists(commit_path) else "?"
     print("# Benchmark figures\n")
     print(f"Run {context.get('date', '?')} on {context.get('host_name', '?')}: "
           f"{context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} MHz, "
-          f"load average {context.get('load_avg', '?')}. Written by scripts/bench_summary.py "
-          f"from `make bench`'s JSON reports.\n")
+          f"load average {context.get('load_avg', '?')}; cylhon at {commit}. Written by "
+          f"scripts/bench_summary.py from `make bench`'s JSON reports.\n")
     print("## Headline (each ratio against a reference of the same run)\n")
     print("\n".join(headline(reports)) + "\n")
     for name, report in reports.items():

@@ -22,6 +22,7 @@ for bench in "$BUILD"/*_bench; do
     status=1
   fi
 done
+git -C "$repo_dir" describe --always --dirty > "$out/commit.txt" 2>/dev/null || echo unknown > "$out/commit.txt"
 /usr/bin/env python3 "$repo_dir/scripts/bench_summary.py" "$out" > "$out/summary.md.tmp"
 mv "$out/summary.md.tmp" "$out/summary.md"
 echo "bench: reports in $out, figures in $out/summary.md"
