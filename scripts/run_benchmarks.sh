@@ -9,6 +9,8 @@ BUILD=${1:-build}
 shift || true
 out="$repo_dir/bench/results"
 mkdir -p "$out"
+# The commit measured, taken before this run rewrites the reports (tracked files) below.
+commit=$(git -C "$repo_dir" describe --always --dirty 2>/dev/null || echo unknown)
 status=0
 for bench in "$BUILD"/*_bench; do
   [[ -x $bench ]] || continue
@@ -22,7 +24,7 @@ for bench in "$BUILD"/*_bench; do
     status=1
   fi
 done
-git -C "$repo_dir" describe --always --dirty > "$out/commit.txt" 2>/dev/null || echo unknown > "$out/commit.txt"
+echo "$commit" > "$out/commit.txt"
 /usr/bin/env python3 "$repo_dir/scripts/bench_summary.py" "$out" > "$out/summary.md.tmp"
 mv "$out/summary.md.tmp" "$out/summary.md"
 echo "bench: reports in $out, figures in $out/summary.md"
