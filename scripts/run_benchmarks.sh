@@ -9,8 +9,11 @@ BUILD=${1:-build}
 shift || true
 out="$repo_dir/bench/results"
 mkdir -p "$out"
-# The commit measured, taken before this run rewrites the reports (tracked files) below.
-commit=$(git -C "$repo_dir" describe --always --dirty 2>/dev/null || echo unknown)
+# The commit measured; "+dirty" when files other than these reports differ from it.
+commit=$(git -C "$repo_dir" rev-parse --short HEAD 2>/dev/null || echo unknown)
+if [[ -n $(git -C "$repo_dir" status --porcelain -- . ':!bench/results' 2>/dev/null) ]]; then
+  commit="$commit+dirty"
+fi
 status=0
 for bench in "$BUILD"/*_bench; do
   [[ -x $bench ]] || continue
