@@ -226,51 +226,71 @@ std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f
   };
   const int nx = cell_of(high.x(), low.x()) + 1, ny = cell_of(high.y(), low.y()) + 1,
             nz = cell_of(high.z(), low.z()) + 1;
-  // Each cell's points as a chained list (first point of the cell, next point of each point): a
-  // dense table over the cells of the points' bounding box, or a hash table when that box holds
-  // too many cells for a table.
+  // The points sorted by cell, so each occupied cell is one run of `sorted`; a cell's run is found
+  // in a dense table over the cells of the points' bounding box, or in a hash table when that box
+  // holds too many cells for a table.
   const int64_t cells = int64_t(nx) * ny * nz;
   const bool dense = cells <= 16 * int64_t(n) + (1 << 20);
-  std::vector<int64_t> cell_of_point(n);
-  std::vector<int> first_of_cell(dense ? size_t(cells) : 0, -1);
-  std::unordered_map<int64_t, int> first_of_sparse_cell;
-  if (!dense) first_of_sparse_cell.reserve(size_t(n));
-  std::vector<int> next_in_cell(n, -1);
-  for (int i = n - 1; i >= 0; --i) {
-    const int64_t cell = (int64_t(cell_of(points[i].z(), low.z())) * ny +
-                          cell_of(points[i].y(), low.y())) * nx + cell_of(points[i].x(), low.x());
-    cell_of_point[i] = cell;
-    int& first = dense ? first_of_cell[size_t(cell)] : first_of_sparse_cell.try_emplace(cell, -1).first->second;
-    next_in_cell[i] = first;
-    first = i;
+  std::vector<std::pair<int64_t, int>> sorted(n);  // (cell, point)
+  for (int i = 0; i < n; ++i) {
+    sorted[i] = {(int64_t(cell_of(points[i].z(), low.z())) * ny + cell_of(points[i].y(), low.y())) *
+                         nx + cell_of(points[i].x(), low.x()),
+                 i};
   }
-  const auto first_in = [&](int64_t cell) {
-    if (dense) return first_of_cell[size_t(cell)];
-    const auto found = first_of_sparse_cell.find(cell);
-    return found == first_of_sparse_cell.end() ? -1 : found->second;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> run_of_cell(dense ? size_t(cells) : 0, -1);  // first slot of the cell's run
+  std::unordered_map<int64_t, int> run_of_sparse_cell;
+  for (int slot = 0; slot < n; ++slot) {
+    if (slot > 0 && sorted[slot].first == sorted[slot - 1].first) continue;
+    if (dense) {
+      run_of_cell[size_t(sorted[slot].first)] = slot;
+    } else {
+      run_of_sparse_cell.emplace(sorted[slot].first, slot);
+    }
+  }
+  const auto run_of = [&](int64_t cell) {
+    if (dense) return run_of_cell[size_t(cell)];
+    const auto found = run_of_sparse_cell.find(cell);
+    return found == run_of_sparse_cell.end() ? -1 : found->second;
   };
 
+  // Every pair within the tolerance, visited once: within a cell, and between a cell and its 13
+  // neighbours that follow it (z, then y, then x).
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  for (int i = 0; i < n; ++i) {
-    const int64_t cell = cell_of_point[i];
+  const auto close = [&](int i, int j) {
+    const Eigen::Vector3f d = points[j] - points[i];
+    const float squared = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
+    return squared <= squared_tolerance;
+  };
+  for (int first = 0; first < n;) {
+    const int64_t cell = sorted[first].first;
+    int end = first;
+    while (end < n && sorted[end].first == cell) ++end;
+    for (int a = first; a < end; ++a) {
+      for (int b = a + 1; b < end; ++b) {
+        if (close(sorted[a].second, sorted[b].second)) Unite(&parent, sorted[a].second, sorted[b].second);
+      }
+    }
     const int64_t x = cell % nx, y = (cell / nx) % ny, z = cell / (int64_t(nx) * ny);
-    for (int64_t dz = -1; dz <= 1; ++dz) {
-      if (z + dz < 0 || z + dz >= nz) continue;
-      for (int64_t dy = -1; dy <= 1; ++dy) {
+    for (int64_t dz = 0; dz <= 1; ++dz) {
+      if (z + dz >= nz) continue;
+      for (int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy) {
         if (y + dy < 0 || y + dy >= ny) continue;
-        for (int64_t dx = -1; dx <= 1; ++dx) {
+        for (int64_t dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
           if (x + dx < 0 || x + dx >= nx) continue;
-          for (int j = first_in(((z + dz) * ny + (y + dy)) * nx + (x + dx)); j >= 0;
-               j = next_in_cell[j]) {
-            if (j <= i) continue;  // each pair once
-            const Eigen::Vector3f d = points[j] - points[i];
-            const float squared = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
-            if (squared <= squared_tolerance) Unite(&parent, i, j);
+          const int64_t other = ((z + dz) * ny + (y + dy)) * nx + (x + dx);
+          const int start = run_of(other);
+          if (start < 0) continue;
+          for (int b = start; b < n && sorted[b].first == other; ++b) {
+            for (int a = first; a < end; ++a) {
+              if (close(sorted[a].second, sorted[b].second)) Unite(&parent, sorted[a].second, sorted[b].second);
+            }
           }
         }
       }
     }
+    first = end;
   }
   std::vector<int> component_of_root(n, -1);
   for (int i = 0; i < n; ++i) {
