@@ -653,24 +653,29 @@ struct Writer {
     }
   }
 
-  void WriteCalibrationTarget(const std::string& recording) const {
+  // The target's positions are rendered on `threads` threads (each position's draws are named by
+  // its index, so the bytes do not depend on the count) and written in order.
+  void WriteCalibrationTarget(const std::string& recording, int threads) const {
     const CalibrationTargetOptions& target = options.calibration_target;
     const std::vector<Eigen::Vector3d> centres =
         CalibrationTargetCentres(target, kinects, options.kinect, run_seed);
-    std::vector<std::vector<OniFrame>> frames(kinects.size());
-    std::string csv = "frame,x_m,y_m,z_m,radius_m\n";
-    for (size_t m = 0; m < centres.size(); ++m) {
+    std::vector<std::vector<OniFrame>> frames_of(centres.size());  // [position][kinect]
+    ParallelFor(centres.size(), threads, [&](size_t m) {
       Scene scene;
       scene.meshes.push_back(room);
       scene.meshes.push_back(MakeSphere("calibration_target", centres[m].cast<float>(),
                                         static_cast<float>(target.radius_m),
                                         std::max(4, target.segments / 2), target.segments));
       scene.subject_mesh = 1;
-      const std::vector<KinectView> views =
-          RenderAll(scene, "calibration_target/" + std::to_string(m));
-      for (size_t k = 0; k < views.size(); ++k) {
-        frames[k].push_back({views[k].depth_mm, views[k].rgb, static_cast<uint64_t>(m) * 33333});
+      for (KinectView& view : RenderAll(scene, "calibration_target/" + std::to_string(m))) {
+        frames_of[m].push_back(
+            {std::move(view.depth_mm), std::move(view.rgb), static_cast<uint64_t>(m) * 33333});
       }
+    });
+    std::vector<std::vector<OniFrame>> frames(kinects.size());
+    std::string csv = "frame,x_m,y_m,z_m,radius_m\n";
+    for (size_t m = 0; m < centres.size(); ++m) {
+      for (size_t k = 0; k < frames_of[m].size(); ++k) frames[k].push_back(std::move(frames_of[m][k]));
       char line[160];
       std::snprintf(line, sizeof(line), "%zu,%.6f,%.6f,%.6f,%.6f\n", m, centres[m].x(),
                     centres[m].y(), centres[m].z(), target.radius_m);
@@ -767,7 +772,7 @@ void Simulate(const SimulateOptions& options, const std::string& out_dir, uint64
   try {
     WriteMetadata(options, recording, plans, kinects, run_seed, provenance);
     if (options.calibration_target.enabled && (whole || shard.index == 1)) {
-      writer.WriteCalibrationTarget(recording);
+      writer.WriteCalibrationTarget(recording, threads);
     }
     std::vector<size_t> owned;
     for (size_t i = 0; i < plans.size(); ++i) {
