@@ -675,7 +675,8 @@ struct Writer {
     std::vector<std::vector<OniFrame>> frames(kinects.size());
     std::string csv = "frame,x_m,y_m,z_m,radius_m\n";
     for (size_t m = 0; m < centres.size(); ++m) {
-      for (size_t k = 0; k < frames_of[m].size(); ++k) frames[k].push_back(std::move(frames_of[m][k]));
+      for (size_t k = 0; k < frames_of[m].size(); ++k)
+        frames[k].push_back(std::move(frames_of[m][k]));
       char line[160];
       std::snprintf(line, sizeof(line), "%zu,%.6f,%.6f,%.6f,%.6f\n", m, centres[m].x(),
                     centres[m].y(), centres[m].z(), target.radius_m);
