@@ -50,7 +50,8 @@ def headline(reports):
             text += f", {to_ms(two):.1f} ms on 2 threads"
         if pcl:
             text += (f"; PCL's people detector on ONE of its Kinects {to_ms(pcl):.1f} ms "
-                     f"(the whole frame takes {to_ms(two or one) / to_ms(pcl):.2f}× that)")
+                     f"(the whole frame on {'2 threads' if two else '1 thread'} takes "
+                     f"{to_ms(two or one) / to_ms(pcl):.2f}× that)")
         lines.append(text)
         stages = ["back_projection_ms", "normals_ms", "fusion_ms", "plane_removal_ms",
                   "clustering_ms", "describe_score_ms"]
