@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -110,6 +111,9 @@ struct SvmModel::Impl {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rbf_sv;
   Eigen::VectorXd rbf_sv_squared;
   Eigen::VectorXd rbf_coef;
+  // The matrix is built on the first batch (DenseRbf): `evaluate`, `train` and its grid search score
+  // row by row with libsvm and never pay for it (14 MB for the shipped cpc model, 58 MB for spc).
+  std::once_flag rbf_once;
 
   void CollapseLinear() {
     linear_w.clear();
@@ -186,9 +190,14 @@ struct SvmModel::Impl {
       out[r] = sum - model->rho[0];
     }
   }
+  // Whether the model has the dense RBF matrix, building it on the first call (thread-safe).
+  bool DenseRbf() {
+    std::call_once(rbf_once, [this] { DensifyRbf(); });
+    return rbf_sv.rows() > 0;
+  }
   // libsvm's decision values of `count` rows.
-  void FirstLabelDecisions(const float* rows, int count, int dimension, double* out) const {
-    if (rbf_sv.rows() > 0) {
+  void FirstLabelDecisions(const float* rows, int count, int dimension, double* out) {
+    if (DenseRbf()) {
       // At most kRbfBatch rows per product: the scratch stays bounded for any count.
       constexpr int kRbfBatch = 256;
       for (int first = 0; first < count; first += kRbfBatch) {
@@ -209,10 +218,10 @@ struct SvmModel::Impl {
         f_ab >= 0 ? std::exp(-f_ab) / (1.0 + std::exp(-f_ab)) : 1.0 / (1.0 + std::exp(f_ab));
     return std::min(std::max(first, 1e-7), 1 - 1e-7);
   }
-  // libsvm's decision value (positive for its first label) of a row.
-  // One row: a linear model's dot product, else libsvm's own evaluation (an RBF model's matrix
-  // path is for batches, SvmModel::DecisionValues: single rows stay libsvm's bits, which every
-  // committed result was computed with).
+  // libsvm's decision value (positive for its first label) of one row: a linear model's dot
+  // product, else libsvm's own evaluation (an RBF model's matrix path is for batches,
+  // SvmModel::DecisionValues: single rows stay libsvm's bits, which every committed result was
+  // computed with).
   double FirstLabelDecision(const float* row, int dimension) const {
     if (!linear_w.empty()) {
       double sum = 0.0;
@@ -312,7 +321,6 @@ SvmModel SvmModel::Train(const DescriptorSet& set, const std::vector<size_t>& ro
   impl->model = svm_train(&problem, &parameter);
   impl->FindHumanIndex("trained model");
   impl->CollapseLinear();
-  impl->DensifyRbf();
   SvmModel model;
   model.impl_ = std::move(impl);
   return model;
@@ -379,7 +387,6 @@ SvmModel SvmModel::Load(const std::string& path) {
   if (impl->model == nullptr) throw Error(path + ": not a libsvm model file");
   impl->FindHumanIndex(path);
   impl->CollapseLinear();
-  impl->DensifyRbf();
   SvmModel model;
   model.impl_ = std::move(impl);
   return model;
@@ -471,7 +478,7 @@ void SvmModel::Scores(const float* rows, int count, int dimension, double* out) 
   CYLHON_CHECK(impl_ != nullptr);
   CYLHON_CHECK(count >= 0);
   const bool probability = has_probability();
-  if (probability && impl_->linear_w.empty() && impl_->rbf_sv.rows() == 0) {
+  if (probability && impl_->linear_w.empty() && !impl_->DenseRbf()) {
     for (int r = 0; r < count; ++r)  // no fast path: libsvm's own, row by row
       out[r] = LibsvmHumanProbability(rows + static_cast<size_t>(r) * dimension, dimension);
     return;

@@ -205,10 +205,10 @@ void Unite(std::vector<int>* parent, int a, int b) {
 // The connected components of "within `tolerance` of each other" — what
 // pcl::EuclideanClusterExtraction returns, in its order: each component's indices ascending, the
 // components in the order of their smallest index, then PCL's own sort by size (std::sort over the
-// reversed sequence; equal sizes keep the order that sort gives them). A point's neighbours are
-// searched in a grid of cells a little larger than the tolerance (27 cells), so no k-d tree or
-// octree is built; the distance test is PCL's octree's (float squared norm against the squared
-// tolerance in double).
+// reversed sequence; equal sizes keep the order that sort gives them). Neighbours are searched in a
+// grid of cells a little larger than the tolerance (each cell against itself and its 13 following
+// neighbours, so every pair once), so no k-d tree or octree is built; the distance test is PCL's
+// octree's (float squared norm against the squared tolerance in double).
 std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f>& points,
                                                double tolerance_m) {
   std::vector<std::vector<int>> components;

@@ -651,7 +651,7 @@ T* AlignedScratch(std::vector<T>* buffer, size_t count) {
 }  // namespace
 
 void CylHon::Describe(const PreparedCloud& cloud, double hypothesis_deg, float* descriptor) const {
-  DescribeAll(cloud, std::vector<double>{hypothesis_deg}, descriptor);
+  DescribeChunk(cloud, &hypothesis_deg, 1, descriptor);
 }
 
 void CylHon::DescribeAll(const PreparedCloud& cloud, const std::vector<double>& hypotheses_deg,

@@ -133,12 +133,7 @@ std::vector<Detection> DetectClusters(const std::vector<FrameCandidate>& candida
   std::vector<Detection> found;
   for (size_t k = 0; k < kept.size(); ++k) {
     Detection detection = *described[kept[k]];
-    for (size_t h = 0; h < per_candidate; ++h) {
-      if (scores[k * per_candidate + h] > detection.score) {
-        detection.score = scores[k * per_candidate + h];
-        detection.facing_deg = hypotheses[h];
-      }
-    }
+    KeepBestHypothesis(scores.data() + k * per_candidate, hypotheses, &detection);
     ++report->candidates;
     report->rows_scored += per_candidate;
     if (detection.score >= scan.min_score) found.push_back(detection);

@@ -111,7 +111,7 @@ std::vector<DetectionRow> DetectInRecording(
     const CylinderScorer& scorer, const Shard& shard = Shard(), DetectStats* stats = nullptr,
     const DetectedFrameSink& on_frame = nullptr, int threads = 1);
 /// \brief The same with a batch scorer (e.g. SvmModel::Scores): a scan scores its cells'
-/// hypotheses kScanCellsPerBatch cells at a time, the clusters each candidate's hypotheses at once.
+/// hypotheses kScanCellsPerBatch cells at a time, the clusters 4 candidates' hypotheses at a time.
 std::vector<DetectionRow> DetectInRecording(
     const std::string& recording_dir, const Calibration& calibration,
     const std::string& calibration_name, const ReconstructOptions& reconstruct,

@@ -180,6 +180,16 @@ CylinderScorer FirstPassScorer(CylinderScorer cheap, double min_cheap_score, Cyl
   };
 }
 
+void KeepBestHypothesis(const double* scores, const std::vector<double>& hypotheses_deg,
+                        Detection* detection) {
+  for (size_t k = 0; k < hypotheses_deg.size(); ++k) {
+    if (scores[k] > detection->score) {
+      detection->score = scores[k];
+      detection->facing_deg = hypotheses_deg[k];
+    }
+  }
+}
+
 CylinderBatchScorer RowByRow(CylinderScorer scorer) {
   if (!scorer) return nullptr;
   return [scorer = std::move(scorer)](const float* rows, int count, int dimension, double* scores) {
@@ -294,15 +304,8 @@ std::vector<Detection> ScoreFloorGrid(const std::vector<Eigen::Vector3f>& points
     if (batch.empty()) return;
     scorer(rows.data(), static_cast<int>(batch.size() * rows_per_cell), dimension, scores.data());
     for (size_t c = 0; c < batch.size(); ++c) {
-      Detection& cell = batch[c];
-      for (size_t k = 0; k < rows_per_cell; ++k) {
-        const double score = scores[c * rows_per_cell + k];
-        if (score > cell.score) {
-          cell.score = score;
-          cell.facing_deg = hypotheses[k];
-        }
-      }
-      scored.push_back(cell);
+      KeepBestHypothesis(scores.data() + c * rows_per_cell, hypotheses, &batch[c]);
+      scored.push_back(batch[c]);
     }
     batch.clear();
   };

@@ -90,6 +90,11 @@ struct Detection {
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> cells, double radius_m,
                                          double min_score);
 
+/// \brief One cylinder's hypotheses scored (scores[k] for hypotheses_deg[k]): the best one, where it
+/// beats detection->score, becomes its score and facing_deg.
+void KeepBestHypothesis(const double* scores, const std::vector<double>& hypotheses_deg,
+                        Detection* detection);
+
 /// \brief Scores one descriptor row of `dimension` floats; higher is more human.
 using CylinderScorer = std::function<double(const float* row, int dimension)>;
 /// \brief Scores `count` rows of `dimension` floats each (rows + r · dimension) into
