@@ -249,7 +249,11 @@ TEST(OniWrite, RefusesBadFramesNamingTheFile) {
 // OpenNI 1 through PCL: pcl::ONIGrabber (DeviceONI) reads ZPD/ZPPS/LDDIS/ShadowValue/NoSampleValue.
 TEST(OniPcl, OniGrabberDeliversADepthFrame) {
   const int width = 640, height = 480;  // PCL's OpenNI 1 wrapper expects a Kinect mode
-  std::vector<OniFrame> frames = MakeFrames(width, height, 3, true, 3);
+  // PCL's depth thread waits on a condition variable without a predicate, so a frame triggered
+  // before that thread reaches its wait is lost (seen under load in CI): trigger again, up to
+  // a frame per stream and attempt (depth and colour here), until one arrives.
+  const int attempts = 12;
+  std::vector<OniFrame> frames = MakeFrames(width, height, 2 * attempts, true, 3);
   OniStreamInfo info;
   const std::string path = TempDir() + "/grabber.oni";
   WriteOni(path, info, frames);
@@ -265,9 +269,11 @@ TEST(OniPcl, OniGrabberDeliversADepthFrame) {
           ++received;
         };
     grabber.registerCallback(callback);
-    grabber.start();  // trigger mode: one frame per start(), delivered on PCL's threads
-    for (int i = 0; i < 100 && received == 0; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int attempt = 0; attempt < attempts && received == 0; ++attempt) {
+      grabber.start();  // trigger mode: one frame per start(), delivered on PCL's threads
+      for (int i = 0; i < 20 && received == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
     grabber.stop();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let PCL's threads go idle
   } catch (const std::exception& e) {
