@@ -131,7 +131,7 @@ target_include_directories(cylhon_body SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(cylhon_body PRIVATE CYLHON_MAKEHUMAN_DIR="${CYLHON_MAKEHUMAN_DIR}")
 
 set(CYLHON_STAGES core io body)
-foreach(stage sim calib cpc descriptor classify baselines eval detect)
+foreach(stage sim calib cpc descriptor classify baselines eval detect sweep)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${stage}/*.cpp)
   if(stage_sources)
     cylhon_stage(${stage})
@@ -161,6 +161,10 @@ if(TARGET cylhon_baselines)
 endif()
 if(TARGET cylhon_detect)
   target_link_libraries(cylhon_detect PUBLIC cylhon_cpc cylhon_descriptor cylhon_baselines)
+endif()
+# The sweep engine runs the stages as `cylhon <stage>`; it reads their scores and metrics only.
+if(TARGET cylhon_sweep)
+  target_link_libraries(cylhon_sweep PUBLIC cylhon_classify cylhon_eval)
 endif()
 
 # experiments/ is one more library: one file per paper table/figure.

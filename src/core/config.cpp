@@ -98,16 +98,22 @@ Config Config::FromText(const std::string& text, const std::string& source_name)
     const std::string key = Trim(line.substr(0, equals));
     if (section.empty()) throw Error(where + ": key '" + key + "' appears before any [section]");
     if (!IsName(key)) throw Error(where + ": bad key name '" + key + "'");
-    if (config.sections_[section].count(key)) {
-      throw Error(where + ": [" + section + "] " + key + " is set twice");
+    const std::string text = Trim(line.substr(equals + 1));
+    auto existing = config.sections_[section].find(key);
+    if (existing != config.sections_[section].end()) {
+      // Kept for a repeatable key; any other key is refused as set twice (ApplySection).
+      config.second_settings_.emplace(std::make_pair(section, key), where);
+      existing->second.text += "\n" + text;
+      continue;
     }
-    config.Put(section, key, ConfigValue{Trim(line.substr(equals + 1)), source_name, line_number});
+    config.Put(section, key, ConfigValue{text, source_name, line_number});
   }
   return config;
 }
 
 void Config::Put(const std::string& section, const std::string& key, ConfigValue value) {
   section_sources_.emplace(section, ConfigValue{"", value.source, value.line});
+  second_settings_.erase({section, key});  // the value replaces every earlier one
   sections_[section][key] = std::move(value);
 }
 
@@ -130,7 +136,12 @@ void Config::Merge(const Config& other) {
     const auto source = other.section_sources_.find(section);
     if (source != other.section_sources_.end()) section_sources_.emplace(section, source->second);
     sections_[section];
-    for (const auto& [key, value] : keys) sections_[section][key] = value;
+    for (const auto& [key, value] : keys) {
+      sections_[section][key] = value;
+      second_settings_.erase({section, key});
+      const auto second = other.second_settings_.find({section, key});
+      if (second != other.second_settings_.end()) second_settings_.insert(*second);
+    }
   }
   files_.insert(files_.end(), other.files_.begin(), other.files_.end());
 }
@@ -142,6 +153,11 @@ const ConfigValue* Config::Find(const std::string& section, const std::string& k
   return value == keys->second.end() ? nullptr : &value->second;
 }
 
+const std::string* Config::SecondSetting(const std::string& section, const std::string& key) const {
+  const auto it = second_settings_.find({section, key});
+  return it == second_settings_.end() ? nullptr : &it->second;
+}
+
 std::string Config::ToText(const std::vector<std::pair<std::string, std::string>>& omit) const {
   std::string text;
   for (const auto& [section, keys] : sections_) {
@@ -149,8 +165,14 @@ std::string Config::ToText(const std::vector<std::pair<std::string, std::string>
     for (const auto& [key, value] : keys) {
       if (std::find(omit.begin(), omit.end(), std::make_pair(section, key)) != omit.end()) continue;
       // A value starting with '#' or ';' must not follow white space, or it reads back as a comment.
-      const bool comment_like = !value.text.empty() && (value.text[0] == '#' || value.text[0] == ';');
-      lines += key + (comment_like ? " =" : " = ") + value.text + "\n";
+      for (size_t start = 0;;) {  // a repeated key: one line per value
+        const size_t end = value.text.find('\n', start);
+        const std::string part = value.text.substr(start, end - start);
+        const bool comment_like = !part.empty() && (part[0] == '#' || part[0] == ';');
+        lines += key + (comment_like ? " =" : " = ") + part + "\n";
+        if (end == std::string::npos) break;
+        start = end + 1;
+      }
     }
     if (!lines.empty() || keys.empty()) text += "[" + section + "]\n" + lines;
   }
@@ -199,7 +221,14 @@ std::string Schema::DefaultIni() const {
     const auto defaults = section.make_default();
     for (const auto& key : section.keys) {
       text += "# " + key.doc + " (" + key.accepted + ")\n";
-      text += key.key + " = " + key.format(defaults.get()) + "\n";
+      const std::string value = key.format(defaults.get());
+      if (key.repeatable && value.empty()) {
+        text += "# " + key.key + " = ...\n";
+        continue;
+      }
+      for (const std::string& line : key.repeatable ? config_detail::SplitLines(value)
+                                                    : std::vector<std::string>{value})
+        text += key.key + " = " + line + "\n";
     }
   }
   return text;
@@ -267,6 +296,23 @@ std::string RangeText(double min, double max, bool integer) {
          FormatReal(max) + "]";
 }
 
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  std::string line;
+  while (std::getline(stream, line)) {
+    line = Trim(line);
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += (text.empty() ? "" : "\n") + line;
+  return text;
+}
+
 void ApplySection(const SectionSpec& spec, const Config& config, void* options) {
   const auto keys = config.sections().find(spec.name);
   if (keys != config.sections().end()) {
@@ -278,6 +324,9 @@ void ApplySection(const SectionSpec& spec, const Config& config, void* options) 
         throw Error(value.Where() + ": unknown key '" + key + "' in [" + spec.name + "]" +
                     Suggestion(key, known));
       }
+      const std::string* second = config.SecondSetting(spec.name, key);
+      if (second != nullptr && !key_spec->repeatable)
+        throw Error(*second + ": [" + spec.name + "] " + key + " is set twice");
       if (auto problem = key_spec->parse(value.text, options)) {
         throw Error(value.Where() + ": [" + spec.name + "] " + key + ": " + *problem +
                     " (accepted: " + key_spec->accepted + ")");

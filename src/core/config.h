@@ -42,6 +42,9 @@ class Config {
   void Merge(const Config& other);
 
   const ConfigValue* Find(const std::string& section, const std::string& key) const;
+  /// \brief Where a key given twice in one file was given the second time, or nullptr. Its values
+  /// are then joined by '\n'; only a repeatable key (KeySpec::repeatable) accepts that.
+  const std::string* SecondSetting(const std::string& section, const std::string& key) const;
   const std::map<std::string, std::map<std::string, ConfigValue>>& sections() const {
     return sections_;
   }
@@ -61,6 +64,7 @@ class Config {
   void Put(const std::string& section, const std::string& key, ConfigValue value);
   std::map<std::string, std::map<std::string, ConfigValue>> sections_;
   std::map<std::string, ConfigValue> section_sources_;
+  std::map<std::pair<std::string, std::string>, std::string> second_settings_;
   std::vector<std::string> files_;
 };
 
@@ -73,6 +77,8 @@ struct KeySpec {
   std::function<std::optional<std::string>(const std::string& text, void* options)> parse;
   // Formats the field of the options struct at `options`.
   std::function<std::string(const void* options)> format;
+  // May be given several times in one file (one value per line, '\n'-joined); --set replaces all.
+  bool repeatable = false;
 };
 
 /// \brief The keys of one INI section, bound to one options struct.
@@ -113,6 +119,8 @@ class OptionsBinding {
   OptionsBinding& Int(const char* key, int Options::*field, int min, int max, const char* doc);
   OptionsBinding& Flag(const char* key, bool Options::*field, const char* doc);
   OptionsBinding& Text(const char* key, std::string Options::*field, const char* doc);
+  /// \brief A repeatable key: each `key = value` line of a file adds one value; --set replaces them.
+  OptionsBinding& Lines(const char* key, std::vector<std::string> Options::*field, const char* doc);
   template <typename Enum>
   OptionsBinding& Choice(const char* key, Enum Options::*field,
                          std::vector<std::pair<std::string, Enum>> names, const char* doc);
@@ -137,6 +145,9 @@ std::optional<std::string> ParseInt(const std::string& text, int min, int max, i
 std::optional<std::string> ParseFlag(const std::string& text, bool* out);
 std::string FormatReal(double value);
 std::string RangeText(double min, double max, bool integer);
+/// \brief A repeatable key's text as its values (trimmed, empty lines dropped), and back.
+std::vector<std::string> SplitLines(const std::string& text);
+std::string JoinLines(const std::vector<std::string>& lines);
 void ApplySection(const SectionSpec& spec, const Config& config, void* options);
 }  // namespace config_detail
 
@@ -203,6 +214,22 @@ OptionsBinding<Options>& OptionsBinding<Options>::Text(const char* key, std::str
                         [field](const void* options) {
                           return static_cast<const Options*>(options)->*field;
                         }});
+  return *this;
+}
+
+template <typename Options>
+OptionsBinding<Options>& OptionsBinding<Options>::Lines(const char* key,
+                                                        std::vector<std::string> Options::*field,
+                                                        const char* doc) {
+  spec_.keys.push_back({key, doc, "repeatable: one value per line",
+                        [field](const std::string& text, void* options) {
+                          static_cast<Options*>(options)->*field = config_detail::SplitLines(text);
+                          return std::optional<std::string>();
+                        },
+                        [field](const void* options) {
+                          return config_detail::JoinLines(static_cast<const Options*>(options)->*field);
+                        },
+                        true});
   return *this;
 }
 

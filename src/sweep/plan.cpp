@@ -1,0 +1,288 @@
+// [sweep] parsed into a plan: the axes (each value checked by its key), the points, the datasets.
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "sweep/stage_graph.h"
+
+namespace cylhon {
+
+const OptionsBinding<SweepOptions>& SweepOptionsBinding() {
+  using O = SweepOptions;
+  static const OptionsBinding<SweepOptions> binding = [] {
+    OptionsBinding<SweepOptions> b("sweep",
+                                   "cylhon sweep: ablations over any key of any stage (issue 16)");
+    b.Lines("axis", &O::axis,
+            "an axis, section.key: v1, v2, ... (a value holding a comma cannot be swept)")
+        .Choice("combine", &O::combine, {{"grid", SweepCombine::kGrid}, {"zip", SweepCombine::kZip}},
+                "several axes: every combination (grid) or their i-th values together (zip)")
+        .Text("train", &O::train, "config of the training dataset (its file name is its name)")
+        .Text("test", &O::test, "comma list of the test datasets' configs")
+        .Lines("train_set", &O::train_set, "section.key=value for the training dataset only")
+        .Lines("test_set", &O::test_set, "section.key=value for every test dataset")
+        .Choice("simulator_axes_on", &O::simulator_axes_on,
+                {{"all", SimulatorAxesOn::kAll}, {"test", SimulatorAxesOn::kTest}},
+                "which datasets a simulator axis changes: all, or the test sets only (one training "
+                "set for every point)")
+        .Text("methods", &O::methods,
+              "comma list of cpc (model on complete point clouds), spc (on single Kinect views), "
+              "max-spc (the best of a cluster's views under the spc model)")
+        .Text("work_dir", &O::work_dir,
+              "the node cache: <work_dir>/<stage>/<dataset>-<hash> (shared by every sweep)")
+        .Text("title", &O::title, "heading of table.md and plot.png (empty: the config's name)")
+        .Flag("plot", &O::plot, "draw plot.png with scripts/plot_sweep.py (matplotlib)")
+        .Check([](const O& o) -> std::string {
+          if (o.train.empty()) return "train: a training dataset config is needed";
+          if (o.test.empty()) return "test: at least one test dataset config is needed";
+          if (o.work_dir.empty()) return "work_dir: must not be empty";
+          return "";
+        });
+    return b;
+  }();
+  return binding;
+}
+
+namespace sweep_detail {
+
+const std::vector<GraphStage>& GraphStages() {
+  static const std::vector<GraphStage> stages = {
+      {"simulate", {"run", "dataset", "scene", "platform", "kinect", "calibration_target"}},
+      {"calibrate", {"calibrate"}},
+      {"reconstruct", {"reconstruct"}},
+      {"describe", {"descriptor", "scan_negatives"}},
+      {"train", {"svm"}},
+      {"evaluate", {"eval"}},
+  };
+  return stages;
+}
+
+int StageOfSection(const std::string& section) {
+  const auto& stages = GraphStages();
+  for (size_t i = 0; i < stages.size(); ++i) {
+    const auto& sections = stages[i].sections;
+    if (std::find(sections.begin(), sections.end(), section) != sections.end())
+      return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string ViewsOfMethod(const std::string& method) { return method == "cpc" ? "cpc" : "single"; }
+
+std::string MethodLabel(const std::string& method) {
+  if (method == "cpc") return "CPC";
+  if (method == "spc") return "SPC";
+  return "Max-SPC";
+}
+
+}  // namespace sweep_detail
+
+namespace {
+
+using sweep_detail::StageOfSection;
+namespace fs = std::filesystem;
+
+std::string Trimmed(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+std::vector<std::string> CommaList(const std::string& text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = Trimmed(text.substr(start, end - start));
+    if (!item.empty()) items.push_back(item);
+    start = end + 1;
+  }
+  return items;
+}
+
+bool IsSimulatorSection(const std::string& section) {
+  return StageOfSection(section) == 0 && section != "run";
+}
+
+// "section.key: v1, v2" -> an axis whose every value its key accepts.
+SweepAxis ParseAxis(const std::string& text, const std::string& where, const Schema& schema) {
+  const std::string prefix = where + ": [sweep] axis '" + text + "': ";
+  const auto colon = text.find(':');
+  const std::string name = Trimmed(text.substr(0, colon));
+  const auto dot = name.find('.');
+  if (colon == std::string::npos || dot == std::string::npos) {
+    throw Error(prefix + "expected 'section.key: value, value, ...'");
+  }
+  SweepAxis axis{name.substr(0, dot), name.substr(dot + 1), CommaList(text.substr(colon + 1))};
+  const SectionSpec* section = schema.Find(axis.section);
+  if (section == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& spec : schema.sections()) names.push_back(spec.name);
+    const std::string close = ClosestName(axis.section, names);
+    throw Error(prefix + "unknown section [" + axis.section + "]" +
+                (close.empty() ? "" : " (did you mean [" + close + "]?)"));
+  }
+  if (section->Find(axis.key) == nullptr) {
+    std::vector<std::string> keys;
+    for (const auto& key : section->keys) keys.push_back(key.key);
+    const std::string close = ClosestName(axis.key, keys);
+    throw Error(prefix + "unknown key '" + axis.key + "' in [" + axis.section + "]" +
+                (close.empty() ? "" : " (did you mean '" + close + "'?)"));
+  }
+  if (StageOfSection(axis.section) < 0 || (axis.section == "run" && axis.key != "seed")) {
+    throw Error(prefix + "[" + axis.section + "] " + axis.key +
+                " reaches no stage of the sweep (simulate, calibrate, reconstruct, describe, "
+                "train, evaluate)");
+  }
+  if (axis.Name() == "descriptor.views") {
+    throw Error(prefix + "descriptor.views is chosen by [sweep] methods (cpc, spc, max-spc)");
+  }
+  if (axis.values.empty()) throw Error(prefix + "no values");
+  std::set<std::string> seen;
+  for (const std::string& value : axis.values) {
+    if (!seen.insert(value).second) throw Error(prefix + "value '" + value + "' is given twice");
+    Config probe;
+    probe.Set(axis.Name() + "=" + value);
+    try {
+      probe.Validate(schema);
+    } catch (const Error& error) {
+      throw Error(prefix + "value '" + value + "': " + error.what());
+    }
+  }
+  return axis;
+}
+
+std::vector<std::vector<std::string>> Points(const std::vector<SweepAxis>& axes,
+                                             SweepCombine combine, const std::string& where) {
+  std::vector<std::vector<std::string>> points;
+  if (axes.empty()) return {{}};
+  if (combine == SweepCombine::kZip) {
+    for (const SweepAxis& axis : axes) {
+      if (axis.values.size() != axes.front().values.size()) {
+        throw Error(where + ": [sweep] combine = zip: axis " + axis.Name() + " has " +
+                    std::to_string(axis.values.size()) + " values, " + axes.front().Name() +
+                    " has " + std::to_string(axes.front().values.size()));
+      }
+    }
+    for (size_t i = 0; i < axes.front().values.size(); ++i) {
+      std::vector<std::string> point;
+      for (const SweepAxis& axis : axes) point.push_back(axis.values[i]);
+      points.push_back(point);
+    }
+    return points;
+  }
+  points = {{}};  // the first axis outermost
+  for (const SweepAxis& axis : axes) {
+    std::vector<std::vector<std::string>> grown;
+    for (const auto& point : points) {
+      for (const std::string& value : axis.values) {
+        grown.push_back(point);
+        grown.back().push_back(value);
+      }
+    }
+    points = std::move(grown);
+  }
+  return points;
+}
+
+}  // namespace
+
+std::string SweepPlan::PointLabel(size_t point) const {
+  std::string label;
+  for (size_t i = 0; i < axes.size(); ++i)
+    label += (i ? ", " : "") + axes[i].Name() + "=" + points[point][i];
+  return label.empty() ? "base" : label;
+}
+
+Config SweepPlan::PointConfig(size_t point, const SweepDataset& dataset) const {
+  Config config = Config::Load(dataset.config_path);
+  config.Merge(base);
+  for (const std::string& assignment : dataset.train ? options.train_set : options.test_set)
+    config.Set(assignment);
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const bool simulator = IsSimulatorSection(axes[i].section);
+    if (simulator && dataset.train && options.simulator_axes_on == SimulatorAxesOn::kTest) continue;
+    config.Set(axes[i].Name() + "=" + points[point][i]);
+  }
+  return config;
+}
+
+SweepPlan PlanSweep(const Config& config, const Schema& schema) {
+  SweepPlan plan;
+  plan.options = SweepOptionsBinding().Parse(config);
+  const RunOptions run = RunOptionsBinding().Parse(config);
+  plan.seed = static_cast<uint64_t>(run.seed);
+  plan.threads = run.threads;
+  for (const std::string& file : config.files()) plan.source += (plan.source.empty() ? "" : ", ") + file;
+  plan.config_text = config.ToText({{"run", "threads"}});
+  // Everything but [sweep] and [run] threads is the base every point starts from.
+  std::vector<std::pair<std::string, std::string>> omit = {{"run", "threads"}};
+  for (const auto& [key, value] : config.sections().count("sweep") ? config.sections().at("sweep")
+                                                                   : std::map<std::string, ConfigValue>{})
+    omit.emplace_back("sweep", key);
+  plan.base = Config::FromText(config.ToText(omit), plan.source.empty() ? "config" : plan.source);
+
+  auto where_of = [&](const std::string& key) {
+    const ConfigValue* value = config.Find("sweep", key);
+    return value != nullptr ? value->Where() : std::string("[sweep] defaults");
+  };
+  std::set<std::string> names;
+  for (const std::string& text : plan.options.axis) {
+    plan.axes.push_back(ParseAxis(text, where_of("axis"), schema));
+    if (!names.insert(plan.axes.back().Name()).second)
+      throw Error(where_of("axis") + ": [sweep] axis " + plan.axes.back().Name() + " is given twice");
+  }
+  plan.points = Points(plan.axes, plan.options.combine, where_of("combine"));
+
+  for (const std::string& method : CommaList(plan.options.methods)) {
+    if (method != "cpc" && method != "spc" && method != "max-spc") {
+      throw Error(where_of("methods") + ": [sweep] methods: '" + method +
+                  "' is not one of cpc, spc, max-spc");
+    }
+    if (std::find(plan.methods.begin(), plan.methods.end(), method) == plan.methods.end())
+      plan.methods.push_back(method);
+  }
+  if (plan.methods.empty()) throw Error(where_of("methods") + ": [sweep] methods: none given");
+
+  std::set<std::string> dataset_names;
+  auto add_dataset = [&](const std::string& path, bool train, const std::string& key) {
+    if (!fs::is_regular_file(path))
+      throw Error(where_of(key) + ": [sweep] " + key + ": " + path + ": cannot open config file");
+    const std::string name = fs::path(path).stem().string();
+    if (!dataset_names.insert(name).second)
+      throw Error(where_of(key) + ": [sweep] " + key + ": two datasets are named '" + name + "'");
+    plan.datasets.push_back({name, path, train});
+  };
+  add_dataset(plan.options.train, true, "train");
+  for (const std::string& path : CommaList(plan.options.test)) add_dataset(path, false, "test");
+
+  for (const auto& [key, assignments] : {std::make_pair("train_set", plan.options.train_set),
+                                         std::make_pair("test_set", plan.options.test_set)}) {
+    for (const std::string& assignment : assignments) {
+      Config probe;
+      try {
+        probe.Set(assignment);
+        probe.Validate(schema);
+      } catch (const Error& error) {
+        throw Error(where_of(key) + ": [sweep] " + key + " '" + assignment + "': " + error.what());
+      }
+    }
+  }
+  // Every point's config of every dataset, before any work: cross-key checks included.
+  for (size_t point = 0; point < plan.points.size(); ++point) {
+    for (const SweepDataset& dataset : plan.datasets) {
+      try {
+        const Config point_config = plan.PointConfig(point, dataset);
+        point_config.Validate(schema);
+        if (const ConfigValue* views = point_config.Find("descriptor", "views")) {
+          throw Error(views->Where() + ": [descriptor] views is chosen by [sweep] methods");
+        }
+      } catch (const Error& error) {
+        throw Error("sweep point " + std::to_string(point + 1) + " (" + plan.PointLabel(point) +
+                    "), dataset " + dataset.name + ": " + error.what());
+      }
+    }
+  }
+  return plan;
+}
+
+}  // namespace cylhon

@@ -1,0 +1,222 @@
+// A sweep's results from its cached scores: metrics.csv, table.md with the finding, plot.png.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "classify/candidate_scores.h"
+#include "classify/scores_store.h"
+#include "core/atomic_file.h"
+#include "core/log.h"
+#include "core/rng.h"
+#include "core/version.h"
+#include "eval/eval_options.h"
+#include "eval/metrics.h"
+#include "eval/result_writers.h"
+#include "sweep/stage_graph.h"
+
+#ifndef CYLHON_SOURCE_DIR
+#define CYLHON_SOURCE_DIR "."
+#endif
+
+namespace cylhon {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace sweep_detail;
+
+struct Measured {
+  size_t point = 0;
+  std::string method;  // "CPC", ...
+  std::string split;
+  ClassificationSummary summary;
+  int humans = 0, objects = 0;
+};
+
+std::string Fixed(double value) {
+  if (std::isnan(value)) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f", value);
+  return text;
+}
+
+std::string WithInterval(const Interval& interval) {
+  return Fixed(interval.value) + " [" + Fixed(interval.low) + ", " + Fixed(interval.high) + "]";
+}
+
+std::vector<CandidateScore> MethodScores(const std::string& method,
+                                         const std::vector<CandidateScore>& scores) {
+  std::vector<CandidateScore> chosen;
+  for (const CandidateScore& score : scores) {
+    if ((method == "cpc") == (score.view < 0)) chosen.push_back(score);
+  }
+  return method == "max-spc" ? MaxOverViews(chosen) : chosen;
+}
+
+std::vector<Measured> Measure(const SweepPlan& plan) {
+  std::vector<Measured> measured;
+  for (size_t point = 0; point < plan.points.size(); ++point) {
+    const std::vector<Node> nodes = PointNodes(plan, point);
+    for (const std::string& method : plan.methods) {
+      for (size_t d = 1; d < plan.datasets.size(); ++d) {
+        const SweepDataset& dataset = plan.datasets[d];
+        const Node& node = EvaluateNode(plan, nodes, ViewsOfMethod(method), dataset.name);
+        if (!NodeDone(node)) {
+          throw Error(node.dir + ": sweep point " + std::to_string(point + 1) + " (" +
+                      plan.PointLabel(point) + ") is not evaluated on " + dataset.name +
+                      " (run the shards, or cylhon sweep without --shard, first)");
+        }
+        const EvalOptions eval = EvalOptionsBinding().Parse(plan.PointConfig(point, dataset));
+        std::vector<double> values;
+        std::vector<bool> is_human;
+        for (const CandidateScore& score : MethodScores(method, ReadScores(node.Output()).scores)) {
+          if (score.label != 0 && score.label != 1) continue;
+          values.push_back(score.score);
+          is_human.push_back(score.label == 1);
+        }
+        Measured row;
+        row.point = point;
+        row.method = MethodLabel(method);
+        row.split = dataset.name;
+        row.summary = SummariseClassification(
+            values, is_human, eval.threshold, eval.bootstrap_replicates,
+            SeedFor(plan.seed, "sweep|" + row.method + "|" + row.split + "|" + plan.PointLabel(point)),
+            eval.interval_level);
+        row.humans = static_cast<int>(std::count(is_human.begin(), is_human.end(), true));
+        row.objects = static_cast<int>(is_human.size()) - row.humans;
+        measured.push_back(row);
+      }
+    }
+  }
+  return measured;
+}
+
+// One sentence per method on the first test set: how F moves along the first axis (the other axes
+// at their first values), with the intervals, and whether the two ends' intervals overlap.
+std::string Findings(const SweepPlan& plan, const std::vector<Measured>& measured) {
+  if (plan.axes.empty()) return "";
+  const SweepAxis& axis = plan.axes.front();
+  const std::string split = plan.datasets[1].name;
+  std::string text;
+  for (const std::string& method : plan.methods) {
+    std::vector<const Measured*> line;
+    for (const Measured& row : measured) {
+      if (row.method != MethodLabel(method) || row.split != split) continue;
+      bool others_first = plan.options.combine == SweepCombine::kZip;
+      if (!others_first) {
+        others_first = true;
+        for (size_t i = 1; i < plan.axes.size(); ++i)
+          others_first = others_first && plan.points[row.point][i] == plan.axes[i].values.front();
+      }
+      if (others_first) line.push_back(&row);
+    }
+    if (line.size() < 2) continue;
+    const Measured& first = *line.front();
+    const Measured& last = *line.back();
+    const auto lowest = *std::min_element(line.begin(), line.end(), [](const auto* a, const auto* b) {
+      return a->summary.f1.value < b->summary.f1.value;
+    });
+    const auto highest = *std::max_element(line.begin(), line.end(), [](const auto* a, const auto* b) {
+      return a->summary.f1.value < b->summary.f1.value;
+    });
+    const bool overlap = first.summary.f1.low <= last.summary.f1.high &&
+                         last.summary.f1.low <= first.summary.f1.high;
+    std::string others;
+    for (size_t i = 1; i < plan.axes.size() && plan.options.combine == SweepCombine::kGrid; ++i)
+      others += (others.empty() ? " (" : ", ") + plan.axes[i].Name() + " = " + plan.axes[i].values.front();
+    if (!others.empty()) others += ")";
+    const auto value_of = [&](const Measured* row) { return plan.points[row->point][0]; };
+    text += MethodLabel(method) + "'s F on " + split + " goes from " +
+            WithInterval(first.summary.f1) + " at " + axis.Name() + " = " + value_of(&first) +
+            " to " + WithInterval(last.summary.f1) + " at " + value_of(&last) + others +
+            " (highest " + Fixed(highest->summary.f1.value) + " at " + value_of(highest) +
+            ", lowest " + Fixed(lowest->summary.f1.value) + " at " + value_of(lowest) + "); " +
+            (overlap ? "the two ends' intervals overlap, so this test set cannot tell them apart."
+                     : "the two ends' intervals do not overlap.") +
+            "\n\n";
+  }
+  return text;
+}
+
+std::string TableMarkdown(const SweepPlan& plan, const std::vector<Measured>& measured) {
+  const std::string title =
+      plan.options.title.empty() ? "Sweep " + plan.source : plan.options.title;
+  std::string text = "# " + title + "\n\n" + Findings(plan, measured);
+  text += "Axes (" + std::string(plan.options.combine == SweepCombine::kGrid ? "grid" : "zip") + "):";
+  for (const SweepAxis& axis : plan.axes) {
+    text += " " + axis.Name() + " =";
+    for (size_t i = 0; i < axis.values.size(); ++i) text += (i ? ", " : " ") + axis.values[i];
+    text += ";";
+  }
+  text += " trained on " + plan.datasets[0].name + (plan.options.simulator_axes_on ==
+                                                            SimulatorAxesOn::kTest
+                                                        ? " (simulator axes leave it unchanged)"
+                                                        : "") +
+          ", tested on";
+  for (size_t d = 1; d < plan.datasets.size(); ++d) text += (d > 1 ? ", " : " ") + plan.datasets[d].name;
+  text += ". Intervals: bootstrap percentile ([eval]). Config: " + plan.source +
+          "; every number in metrics.csv, the curves in plot.png.\n\n";
+  text += "| point |";
+  for (const SweepAxis& axis : plan.axes) text += " " + axis.Name() + " |";
+  text += " method | test set | F [interval] | AUC [interval] | precision | recall | humans | objects |\n|---|";
+  for (size_t i = 0; i < plan.axes.size(); ++i) text += "---|";
+  text += "---|---|---|---|---|---|---|---|\n";
+  for (const Measured& row : measured) {
+    text += "| " + std::to_string(row.point + 1) + " |";
+    for (size_t i = 0; i < plan.axes.size(); ++i) text += " " + plan.points[row.point][i] + " |";
+    text += " " + row.method + " | " + row.split + " | " + WithInterval(row.summary.f1) + " | " +
+            WithInterval(row.summary.auc) + " | " + Fixed(row.summary.precision.value) + " | " +
+            Fixed(row.summary.recall.value) + " | " + std::to_string(row.humans) + " | " +
+            std::to_string(row.objects) + " |\n";
+  }
+  return text;
+}
+
+void Plot(const SweepPlan& plan, const std::string& dir, const std::string& title) {
+  const std::string script = std::string(CYLHON_SOURCE_DIR) + "/scripts/plot_sweep.py";
+  // matplotlib picks the format from the name: the temporary name keeps ".png".
+  const std::string temp_png = dir + "/plot.tmp." + std::to_string(::getpid()) + ".png";
+  std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "/metrics.csv' '" + temp_png +
+                        "' '" + title + "'";
+  for (const SweepAxis& axis : plan.axes) command += " '" + axis.Name() + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::remove(temp_png.c_str());
+    throw Error(dir + "/plot.png: plotting failed (" + command + ")");
+  }
+  std::error_code error;
+  fs::rename(temp_png, dir + "/plot.png", error);
+  if (error) throw Error(dir + "/plot.png: cannot move the finished plot into place: " + error.message());
+}
+
+}  // namespace
+
+void WriteSweepResults(const SweepPlan& plan, const std::string& out_dir) {
+  const std::vector<Measured> measured = Measure(plan);
+  std::vector<MetricsRow> rows;
+  for (const Measured& row : measured) {
+    MetricsRow metrics = MakeMetricsRow(row.method, row.split, plan.PointLabel(row.point), row.summary);
+    metrics.Add("point", static_cast<double>(row.point + 1));
+    for (size_t i = 0; i < plan.axes.size(); ++i)
+      metrics.Add(plan.axes[i].Name(), plan.points[row.point][i]);
+    metrics.Add("humans", static_cast<double>(row.humans));
+    metrics.Add("objects", static_cast<double>(row.objects));
+    rows.push_back(metrics);
+  }
+  fs::create_directories(out_dir);
+  WriteMetricsCsv(out_dir + "/metrics.csv", rows);
+  WriteTextFileAtomically(out_dir + "/table.md", TableMarkdown(plan, measured));
+  std::string run_ini = "# cylhon sweep: the effective configuration (" + plan.source + ")\n" +
+                        plan.config_text;
+  WriteTextFileAtomically(out_dir + "/run.ini", run_ini);
+  WriteTextFileAtomically(out_dir + "/commit.txt",
+                          std::string("cylhon ") + Version() + " commit " + GitCommit() + "\n");
+  if (plan.options.plot && !plan.axes.empty()) {
+    Plot(plan, out_dir, plan.options.title.empty() ? "Sweep " + plan.source : plan.options.title);
+  }
+  spdlog::info("sweep: {} rows -> {}/metrics.csv, table.md{}", rows.size(), out_dir,
+               plan.options.plot && !plan.axes.empty() ? ", plot.png" : "");
+}
+
+}  // namespace cylhon

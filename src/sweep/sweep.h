@@ -1,0 +1,108 @@
+// `cylhon sweep` (issue 16): ablations over any config key of any stage, from a config file.
+//
+//   SweepPlan plan = PlanSweep(config, FullSchema());   // every axis value validated before any work
+//   SweepRuns runs = RunSweepStages(plan, run_stage, shard);  // the stage graph, cached per node
+//   WriteSweepResults(plan, out_dir);                    // metrics.csv, table.md, plot.png, run.ini
+//
+// A sweep is [sweep] axes over keys of the simulator (dataset, scene, platform, kinect,
+// calibration_target), calibrate, reconstruct, descriptor (+ scan_negatives), svm and eval; several
+// axes form a grid (or a zip). Each point runs the stage graph
+//
+//   simulate -> calibrate -> reconstruct -> describe -> train (train dataset) -> evaluate (each test set)
+//
+// where every node is cached under <work_dir>/<stage>/<hash>: the hash of the node's own options, its
+// inputs' hashes and the code version. A point that changes a descriptor key reuses the recordings and
+// candidates; a simulator key re-simulates only the datasets it reaches. A node's record (node.ini) is
+// written after its output is complete, so a killed sweep resumes at the first unfinished node; racing
+// processes (a Slurm array) take a node's lock in turn and the second finds it done.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/run_options.h"
+
+namespace cylhon {
+
+enum class SweepCombine { kGrid, kZip };
+enum class SimulatorAxesOn { kAll, kTest };
+
+/// \brief [sweep]: what varies, on which datasets, compared how.
+struct SweepOptions {
+  std::vector<std::string> axis;  // "section.key: v1, v2, ..." (repeatable)
+  SweepCombine combine = SweepCombine::kGrid;
+  std::string train = "configs/datasets/train.ini";      // the training dataset's config
+  std::string test = "configs/datasets/test_hard.ini";   // comma list of test dataset configs
+  std::vector<std::string> train_set;  // "section.key=value" applied to the training dataset only
+  std::vector<std::string> test_set;   // "section.key=value" applied to every test dataset
+  SimulatorAxesOn simulator_axes_on = SimulatorAxesOn::kAll;  // test: train once, test at each point
+  std::string methods = "cpc";         // comma list of cpc, spc, max-spc
+  std::string work_dir = "cache/sweeps";  // the node cache (shared by every sweep)
+  std::string title;                   // table.md's heading ("" = the config file's name)
+  bool plot = true;                    // plot.png with scripts/plot_sweep.py (matplotlib)
+};
+const OptionsBinding<SweepOptions>& SweepOptionsBinding();
+
+struct SweepAxis {
+  std::string section, key;
+  std::vector<std::string> values;
+  std::string Name() const { return section + "." + key; }
+};
+
+/// \brief One dataset of a point: its name (the config file's stem) and whether it trains.
+struct SweepDataset {
+  std::string name;
+  std::string config_path;
+  bool train = false;
+};
+
+struct SweepPlan {
+  SweepOptions options;
+  std::vector<SweepAxis> axes;
+  std::vector<std::vector<std::string>> points;  // per point, one value per axis
+  std::vector<SweepDataset> datasets;             // the training dataset first
+  std::vector<std::string> methods;               // "cpc", "spc", "max-spc"
+  Config base;        // the sweep config's other sections (defaults of every point)
+  std::string source;  // the sweep config's file name(s), for table.md and run.ini
+  std::string config_text;  // the effective config as text, for run.ini
+  uint64_t seed = 1;
+  int threads = 1;
+
+  /// \brief "kinect.disparity_sigma_px=0.1, descriptor.radius_m=0.4".
+  std::string PointLabel(size_t point) const;
+  /// \brief The validated config of a dataset at a point: the dataset's file, the sweep's other
+  /// sections, its role's train_set/test_set, then the point's axis values.
+  Config PointConfig(size_t point, const SweepDataset& dataset) const;
+};
+
+/// \brief Reads [sweep] and checks every axis (known section and key, each value accepted by its
+/// key, a section some stage reads), the datasets' files and the methods; throws cylhon::Error naming
+/// the file, the axis and the value otherwise, before any work.
+SweepPlan PlanSweep(const Config& config, const Schema& schema);
+
+/// \brief Runs one stage as `cylhon <args...>`, its output into `log_path`; throws cylhon::Error
+/// when it fails.
+using StageRunner =
+    std::function<void(const std::vector<std::string>& args, const std::string& log_path)>;
+
+/// \brief How many nodes of each stage ran and how many were found done.
+struct SweepRuns {
+  std::map<std::string, int> ran, cached;
+  /// \brief "stage runs: simulate 2, ...; cached: describe 4, ..." (stages in graph order).
+  std::string Summary() const;
+};
+
+/// \brief Computes (or finds cached) every node of the points this shard owns (point i belongs to
+/// shard i mod N); the training nodes a point needs are computed by whichever shard needs them first.
+SweepRuns RunSweepStages(const SweepPlan& plan, const StageRunner& run_stage, const Shard& shard);
+
+/// \brief From the cached scores of every point: metrics.csv (one row per point × method × test
+/// set, bootstrap intervals), table.md (the finding in a sentence, then the table), plot.png (each
+/// metric against each axis, the interval as a band), run.ini and commit.txt, into `out_dir`, each
+/// written whole under a temporary name. Throws naming the first point whose nodes are not done.
+void WriteSweepResults(const SweepPlan& plan, const std::string& out_dir);
+
+}  // namespace cylhon
