@@ -240,6 +240,9 @@ foreach(test_source ${test_sources})
   if(test_name MATCHES "slurm")
     list(APPEND labels slurm)
   endif()
+  if(test_name STREQUAL "sweep_test")  # whole sweeps (a minute): out of CI's sanitizer pass
+    list(APPEND labels sweep)
+  endif()
   gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work DISCOVERY_TIMEOUT 60
                        TEST_LIST ${target}_TESTS)
   # gtest_discover_tests flattens a list-valued LABELS property (CMake 3.25 wrote "LABELS io unit

@@ -20,6 +20,12 @@ TEST(Config, UnknownKeyNamesFileLineKeyAndSuggestion) {
   EXPECT_NE(error.find("did you mean 'radius_m'"), std::string::npos) << error;
 }
 
+TEST(Config, AKeySetTwiceIsRefusedNamingTheSecondLine) {
+  const std::string error = ValidationError("[demo]\nradius_m = 0.4\nname = a\nradius_m = 0.5\n");
+  EXPECT_NE(error.find("demo.ini:4: [demo] radius_m is set twice"), std::string::npos) << error;
+  EXPECT_EQ(ValidationError("[demo]\naxes = a\naxes = b\n"), "");  // a repeatable key
+}
+
 TEST(Config, UnknownSectionIsRefused) {
   const std::string error = ValidationError("[dmeo]\nradius_m = 0.5\n");
   EXPECT_NE(error.find("unknown section [dmeo]"), std::string::npos) << error;
@@ -48,7 +54,8 @@ TEST(Config, SyntaxErrorsNameTheLine) {
   EXPECT_THROW(Config::FromText("radius_m = 1\n", "x.ini"), Error);
   EXPECT_THROW(Config::FromText("[demo]\nradius_m\n", "x.ini"), Error);
   try {
-    Config::FromText("[demo]\nradius_m = 1\nradius_m = 2\n", "x.ini");
+    // Parsed (a repeatable key may repeat), then refused by the key's binding on validation.
+    Config::FromText("[demo]\nradius_m = 1\nradius_m = 2\n", "x.ini").Validate(DemoSchema());
     FAIL();
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("x.ini:3"), std::string::npos);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/config.h"
 
@@ -16,6 +17,7 @@ struct DemoOptions {
   bool equal_area = false;
   std::string name = "x";
   Shape shape = Shape::kOctahedron;
+  std::vector<std::string> axes;
 };
 
 inline const OptionsBinding<DemoOptions>& Binding() {
@@ -26,7 +28,8 @@ inline const OptionsBinding<DemoOptions>& Binding() {
         .Flag("equal_area", &DemoOptions::equal_area, "equal-area rings")
         .Text("name", &DemoOptions::name, "a name")
         .Choice("shape", &DemoOptions::shape,
-                {{"cube", Shape::kCube}, {"octahedron", Shape::kOctahedron}}, "polyhedron");
+                {{"cube", Shape::kCube}, {"octahedron", Shape::kOctahedron}}, "polyhedron")
+        .Lines("axes", &DemoOptions::axes, "a repeatable key");
     return b;
   }();
   return *binding;

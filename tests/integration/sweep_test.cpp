@@ -1,0 +1,90 @@
+// `cylhon sweep` through the real binary on two tiny simulated datasets (issue 16's "done when"):
+// two axes (a simulator key and a descriptor key) give one row per point; a second run computes
+// nothing; a changed descriptor axis re-describes without re-simulating; two shards run at once
+// (racing for the shared training nodes) plus a final run equal a single run's metrics.csv byte for
+// byte. (A bad axis: tests/cli/sweep_cli_test.cpp.) Label `sweep`: CI's sanitizer pass leaves it out
+// for time (.ci/run); the stages it runs are each tested there.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "support/cylhon_command.h"
+#include "support/sweep_fixture.h"
+
+namespace cylhon {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Bytes;
+using testing::Cylhon;
+using testing::Sweep;
+
+// "stage runs: simulate 3, calibrate 3, ...; cached: ..." -> {"simulate": 3, ...} (the runs only).
+std::map<std::string, int> StageRuns(const std::string& output) {
+  const auto start = output.find("sweep: stage runs: ");
+  EXPECT_NE(start, std::string::npos) << output;
+  std::map<std::string, int> runs;
+  if (start == std::string::npos) return runs;
+  const std::string line = output.substr(start, output.find(';', start) - start);
+  const std::regex pair("([a-z]+) ([0-9]+)");
+  for (std::sregex_iterator it(line.begin(), line.end(), pair), end; it != end; ++it)
+    runs[(*it)[1]] = std::stoi((*it)[2]);
+  return runs;
+}
+
+TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
+  const std::string axes =
+      "axis = kinect.disparity_sigma_px: 0.05, 0.1\naxis = descriptor.radius_m: 0.4, 0.5\n";
+  const std::string config = WriteSweep("sweep.ini", axes, "work");
+  const std::string out = dir_.File("out");
+  // One training recording (simulator axes on the test set only), two test recordings; a model per
+  // radius; every (noise, radius) point evaluated.
+  const auto first = StageRuns(Cylhon("sweep --config " + config + " --out " + out));
+  EXPECT_EQ(first, (std::map<std::string, int>{{"simulate", 3}, {"calibrate", 3}, {"reconstruct", 3},
+                                                {"describe", 6}, {"train", 2}, {"evaluate", 4}}));
+  const std::string metrics = Bytes(out + "/metrics.csv");
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 4) << metrics;  // header + points
+  for (const char* value : {"\"kinect.disparity_sigma_px=0.1, descriptor.radius_m=0.5\"",
+                            "\"kinect.disparity_sigma_px=0.05, descriptor.radius_m=0.4\""})
+    EXPECT_NE(metrics.find(value), std::string::npos) << metrics;
+  const std::string table = Bytes(out + "/table.md");
+  EXPECT_NE(table.find("CPC's F on sweep_test goes from "), std::string::npos) << table;
+  EXPECT_TRUE(fs::exists(out + "/run.ini") && fs::exists(out + "/commit.txt"));
+
+  // Again: every node is cached, the results the same bytes.
+  const auto second = StageRuns(Cylhon("sweep --config " + config + " --out " + out));
+  for (const auto& [stage, runs] : second) EXPECT_EQ(runs, 0) << stage;
+  EXPECT_EQ(Bytes(out + "/metrics.csv"), metrics);
+
+  // Only the descriptor axis changes (0.5 -> 0.6): the recordings and candidates are reused; the
+  // new radius is described on the training set and both test recordings, trained once, evaluated
+  // twice.
+  const std::string changed = WriteSweep(
+      "changed.ini", "axis = kinect.disparity_sigma_px: 0.05, 0.1\naxis = descriptor.radius_m: 0.4, 0.6\n",
+      "work");
+  const auto third = StageRuns(Cylhon("sweep --config " + changed + " --out " + dir_.File("changed")));
+  EXPECT_EQ(third, (std::map<std::string, int>{{"simulate", 0}, {"calibrate", 0}, {"reconstruct", 0},
+                                                {"describe", 3}, {"train", 1}, {"evaluate", 2}}));
+
+  // Two shards at once in a fresh cache (both need the training nodes: one waits on the other's
+  // lock and finds them done), then the final run computes nothing and writes the same metrics.
+  const std::string sharded = WriteSweep("sharded.ini", axes, "work_sharded");
+  std::string output;
+  const std::string shard = std::string(CYLHON_BINARY) + " sweep --quiet --config " + sharded +
+                            " --out " + dir_.File("sharded") + " --shard ";
+  ASSERT_EQ(testing::RunCommand("(" + shard + "1/2 & " + shard + "2/2 & wait %1 && wait %2)", &output),
+            0)
+      << output;
+  EXPECT_FALSE(fs::exists(dir_.File("sharded"))) << "a shard wrote results";
+  const auto final_runs = StageRuns(Cylhon("sweep --config " + sharded + " --out " + dir_.File("sharded")));
+  for (const auto& [stage, runs] : final_runs) EXPECT_EQ(runs, 0) << stage;
+  EXPECT_EQ(Bytes(dir_.File("sharded") + "/metrics.csv"), metrics);
+}
+
+}  // namespace
+}  // namespace cylhon
