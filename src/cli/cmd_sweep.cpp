@@ -75,6 +75,16 @@ int RunSweep(const CommandContext& context) {
   spdlog::info("sweep {}: {} point(s) x {} method(s) x {} test set(s); nodes under {}", plan.source,
                plan.points.size(), plan.methods.size(), plan.datasets.size() - 1,
                plan.options.work_dir);
+  if (context.args.count("plan")) {
+    // For a user (and submit_sweep.sh): what a run would do, and nothing done.
+    std::printf("points: %zu\n", plan.points.size());
+    for (size_t point = 0; point < plan.points.size(); ++point)
+      std::printf("  %zu: %s\n", point + 1, plan.PointLabel(point).c_str());
+    const SweepRuns pending = PendingNodes(plan);
+    std::printf("nodes to compute: %s\n",
+                pending.Summary().substr(std::string("stage runs: ").size()).c_str());
+    return 0;
+  }
   const SweepRuns runs = RunSweepStages(plan, RunStage, context.shard);
   spdlog::info("sweep: {}", runs.Summary());
   std::printf("sweep: %s\n", runs.Summary().c_str());
@@ -99,7 +109,8 @@ const bool kRegistered =
          "  writes nothing; a run without --shard then writes metrics.csv, table.md and plot.png.",
          [](po::options_description& options) {
            options.add_options()("out", po::value<std::string>(),
-                                 "output folder (results/NAME): metrics.csv, table.md, plot.png");
+                                 "output folder (results/NAME): metrics.csv, table.md, plot.png")(
+               "plan", "print the points and the nodes still to compute; run nothing");
          },
          {},
          true,

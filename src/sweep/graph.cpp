@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/log.h"
@@ -224,6 +225,18 @@ std::string SweepRuns::Summary() const {
     return text;
   };
   return "stage runs: " + list(ran) + "; cached: " + list(cached);
+}
+
+SweepRuns PendingNodes(const SweepPlan& plan) {
+  SweepRuns pending;
+  std::set<std::string> seen;
+  for (size_t point = 0; point < plan.points.size(); ++point) {
+    for (const sweep_detail::Node& node : sweep_detail::PointNodes(plan, point)) {
+      if (!seen.insert(node.dir).second) continue;
+      ++(sweep_detail::NodeDone(node) ? pending.cached : pending.ran)[node.stage];
+    }
+  }
+  return pending;
 }
 
 SweepRuns RunSweepStages(const SweepPlan& plan, const StageRunner& run_stage, const Shard& shard) {

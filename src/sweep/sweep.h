@@ -95,6 +95,10 @@ struct SweepRuns {
   std::string Summary() const;
 };
 
+/// \brief What a run would do, without running anything: the distinct nodes of every point still to
+/// compute (`ran`) and already done (`cached`).
+SweepRuns PendingNodes(const SweepPlan& plan);
+
 /// \brief Computes (or finds cached) every node of the points this shard owns (point i belongs to
 /// shard i mod N); the training nodes a point needs are computed by whichever shard needs them first.
 SweepRuns RunSweepStages(const SweepPlan& plan, const StageRunner& run_stage, const Shard& shard);

@@ -86,5 +86,22 @@ TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
   EXPECT_EQ(Bytes(dir_.File("sharded") + "/metrics.csv"), metrics);
 }
 
+// The Slurm sweep submitter on a one-node cluster (skipped, with the reason, where Slurm cannot run):
+// a 2-task array and the afterok final run give a single run's metrics.csv.
+TEST_F(Sweep, SlurmArrayAndFinalJobEqualASingleRun) {
+  const std::string axes = "axis = descriptor.radius_m: 0.4, 0.5\n";
+  const std::string single = dir_.File("single");
+  Cylhon("sweep --quiet --config " + WriteSweep("single.ini", axes, "work_single") + " --out " + single);
+  std::string output;
+  const int status = testing::RunCommand(
+      std::string("bash ") + CYLHON_SOURCE_DIR + "/tests/integration/slurm_sweep_test.sh " +
+          CYLHON_BINARY + " " + WriteSweep("slurm.ini", axes, "work_slurm") + " " +
+          dir_.File("slurm") + " " + single + "/metrics.csv",
+      &output);
+  if (status == 77) GTEST_SKIP() << output;
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("PASS"), std::string::npos) << output;
+}
+
 }  // namespace
 }  // namespace cylhon
