@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """plot.png of a cylhon sweep: F and AUC against each axis, the bootstrap interval as a band.
 
-usage: plot_sweep.py METRICS_CSV OUT_PNG TITLE AXIS [AXIS ...]
+usage: plot_sweep.py METRICS_CSV OUT_PNG TITLE AXIS=GROUP [AXIS=GROUP ...]
 
 One column of panels per axis (F above, AUC below). A line per method x test set and, when there
-are several axes, per value of the other axes. An axis whose values are all numbers is drawn on a
+are several axes, per value of the axes of other groups (axes of one group move together). An axis whose values are all numbers is drawn on a
 numeric x scale; any other axis (polyhedron names, true/false) on evenly spaced categories.
 """
 import csv
@@ -26,7 +26,12 @@ def number(text):
 def main():
     if len(sys.argv) < 5:
         sys.exit(__doc__)
-    metrics_csv, out_png, title, axes = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+    metrics_csv, out_png, title = sys.argv[1], sys.argv[2], sys.argv[3]
+    axes, group = [], {}
+    for argument in sys.argv[4:]:
+        name, _, group_id = argument.rpartition("=")
+        axes.append(name)
+        group[name] = group_id
     with open(metrics_csv, newline="") as handle:
         rows = [row for row in csv.DictReader(handle) if not row.get("breakdown")]
     if not rows:
@@ -44,7 +49,7 @@ def main():
                 values.append(row[axis])
         numeric = all(number(v) is not None for v in values)
         position = {v: (number(v) if numeric else i) for i, v in enumerate(values)}
-        others = [a for a in axes if a != axis]
+        others = [a for a in axes if group[a] != group[axis]]
         lines = {}
         for row in rows:
             label = f"{row['method']} {row['split']}"

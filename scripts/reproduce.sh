@@ -203,4 +203,14 @@ if [[ $MODELS_ONLY -eq 1 ]]; then log "done: $MODELS (--models-only)"; exit 0; f
 log "experiments"
 "$CYLHON" experiment all --threads "$NPROC" --config configs/experiments/all.ini --set "experiment.work_dir=$WORK" \
   --out results
-log "done: results/ (see results/*/table.md)"
+# ---- the robustness studies (issue 16): every configs/sweeps/*.ini into results/sweeps/<name> ----
+# Their nodes are cached in cache/sweeps (the sweeps' work_dir): recordings shared by studies are
+# simulated once, and a rerun computes only what changed.
+for sweep in configs/sweeps/*.ini; do
+  name=$(basename "$sweep" .ini)
+  log "sweep $name"
+  "$CYLHON" sweep --threads "$NPROC" --config "$sweep" --out "results/sweeps/$name"
+done
+log "results/README.md"
+/usr/bin/python3 scripts/results_readme.py results
+log "done: results/ (see results/README.md)"

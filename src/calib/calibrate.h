@@ -35,6 +35,7 @@ namespace cylhon {
 
 /// \brief The [calibrate] section.
 struct CalibrateOptions {
+  bool refine = true;  // false: calibrate writes the initial calibration as it is (a baseline)
   double sphere_radius_m = 0.15;      // the calibration sphere's radius
   bool refine_radius = false;         // estimate the radius per frame instead of trusting it
   int ransac_iterations = 2000;       // sphere hypotheses per frame

@@ -87,6 +87,9 @@ const OptionsBinding<CalibrateOptions>& CalibrateOptionsBinding() {
               "world)")
         .Real("floor_max_tilt_deg", &O::floor_max_tilt_deg, 0, 45,
               "floor normal within this of Kinect 1's initial up (deg)")
+        .Flag("refine", &O::refine,
+              "false: write the initial calibration unrefined, no Ceres (the baseline of the "
+              "calibration study, configs/sweeps/calibration.ini)")
         .Flag("stage_b", &O::stage_b,
               "after stage A, point-to-plane refinement between overlapping views of the scene "
               "(off by default: it does not improve the simulated train recording's error vs "

@@ -26,6 +26,12 @@ int RunCalibrate(const CommandContext& context) {
   const std::vector<KinectTargetFrames> frames = ReadCalibrationTarget(recording, &initial);
   spdlog::info("calibrate: {} Kinects, {} target frames each, from {}", frames.size(),
                frames.front().depth_mm.size(), recording);
+  if (!options.refine) {
+    initial.provenance += "; not refined ([calibrate] refine = false)";
+    WriteCalibration(out_path, initial);
+    std::printf("[calibrate] refine = false: wrote the initial calibration to %s\n", out_path.c_str());
+    return 0;
+  }
   std::vector<SceneCapture> scene;
   if (options.stage_b) {
     scene = ReadSceneCaptures(recording, initial, options.stage_b_captures);

@@ -13,9 +13,13 @@ const OptionsBinding<SweepOptions>& SweepOptionsBinding() {
     OptionsBinding<SweepOptions> b("sweep",
                                    "cylhon sweep: ablations over any key of any stage (issue 16)");
     b.Lines("axis", &O::axis,
-            "an axis, section.key: v1, v2, ... (a value holding a comma cannot be swept)")
+            "an axis, [train:|test:]section.key: v1, v2, ... (every dataset, or the training / the test "
+            "datasets only; a value holding a comma cannot be swept)")
         .Choice("combine", &O::combine, {{"grid", SweepCombine::kGrid}, {"zip", SweepCombine::kZip}},
                 "several axes: every combination (grid) or their i-th values together (zip)")
+        .Text("zipped", &O::zipped,
+              "comma list of axes that take their i-th values together (the same number of "
+              "values each); they form a grid with the other axes")
         .Text("train", &O::train, "config of the training dataset (its file name is its name)")
         .Text("test", &O::test, "comma list of the test datasets' configs")
         .Lines("train_set", &O::train_set, "section.key=value for the training dataset only")
@@ -106,13 +110,21 @@ bool IsSimulatorSection(const std::string& section) {
 // "section.key: v1, v2" -> an axis whose every value its key accepts.
 SweepAxis ParseAxis(const std::string& text, const std::string& where, const Schema& schema) {
   const std::string prefix = where + ": [sweep] axis '" + text + "': ";
-  const auto colon = text.find(':');
-  const std::string name = Trimmed(text.substr(0, colon));
+  std::string role, rest = Trimmed(text);
+  for (const char* prefix_role : {"train", "test"}) {
+    const std::string tag = std::string(prefix_role) + ":";
+    if (rest.rfind(tag, 0) == 0) {
+      role = prefix_role;
+      rest = Trimmed(rest.substr(tag.size()));
+    }
+  }
+  const auto colon = rest.find(':');
+  const std::string name = Trimmed(rest.substr(0, colon));
   const auto dot = name.find('.');
   if (colon == std::string::npos || dot == std::string::npos) {
-    throw Error(prefix + "expected 'section.key: value, value, ...'");
+    throw Error(prefix + "expected '[train:|test:]section.key: value, value, ...'");
   }
-  SweepAxis axis{name.substr(0, dot), name.substr(dot + 1), CommaList(text.substr(colon + 1))};
+  SweepAxis axis{role, name.substr(0, dot), name.substr(dot + 1), CommaList(rest.substr(colon + 1))};
   const SectionSpec* section = schema.Find(axis.section);
   if (section == nullptr) {
     std::vector<std::string> names;
@@ -133,15 +145,13 @@ SweepAxis ParseAxis(const std::string& text, const std::string& where, const Sch
                 " reaches no stage of the sweep (simulate, calibrate, reconstruct, describe, "
                 "train, evaluate)");
   }
-  if (axis.Name() == "descriptor.views") {
+  if (axis.Key() == "descriptor.views") {
     throw Error(prefix + "descriptor.views is chosen by [sweep] methods (cpc, spc, max-spc)");
   }
   if (axis.values.empty()) throw Error(prefix + "no values");
-  std::set<std::string> seen;
   for (const std::string& value : axis.values) {
-    if (!seen.insert(value).second) throw Error(prefix + "value '" + value + "' is given twice");
     Config probe;
-    probe.Set(axis.Name() + "=" + value);
+    probe.Set(axis.Key() + "=" + value);
     try {
       probe.Validate(schema);
     } catch (const Error& error) {
@@ -151,32 +161,62 @@ SweepAxis ParseAxis(const std::string& text, const std::string& where, const Sch
   return axis;
 }
 
+// Which axes move together: combine = zip puts all in one group, [sweep] zipped names one group;
+// every other axis is a group of its own. The groups form a grid, the first outermost.
+std::vector<int> AxisGroups(const std::vector<SweepAxis>& axes, const SweepOptions& options,
+                            const std::string& where) {
+  std::vector<int> group(axes.size(), -1);
+  const std::vector<std::string> zipped = CommaList(options.zipped);
+  for (const std::string& name : zipped) {
+    if (std::none_of(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.Name() == name; }))
+      throw Error(where + ": [sweep] zipped: '" + name + "' is not one of the axes");
+  }
+  int next = 0, zipped_group = -1;
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const bool together = options.combine == SweepCombine::kZip ||
+                          std::find(zipped.begin(), zipped.end(), axes[i].Name()) != zipped.end();
+    if (!together) {
+      group[i] = next++;
+      continue;
+    }
+    if (zipped_group < 0) zipped_group = next++;
+    group[i] = zipped_group;
+  }
+  return group;
+}
+
 std::vector<std::vector<std::string>> Points(const std::vector<SweepAxis>& axes,
-                                             SweepCombine combine, const std::string& where) {
-  std::vector<std::vector<std::string>> points;
-  if (axes.empty()) return {{}};
-  if (combine == SweepCombine::kZip) {
-    for (const SweepAxis& axis : axes) {
-      if (axis.values.size() != axes.front().values.size()) {
-        throw Error(where + ": [sweep] combine = zip: axis " + axis.Name() + " has " +
-                    std::to_string(axis.values.size()) + " values, " + axes.front().Name() +
-                    " has " + std::to_string(axes.front().values.size()));
+                                             const std::vector<int>& group, const std::string& where) {
+  const int groups = axes.empty() ? 0 : *std::max_element(group.begin(), group.end()) + 1;
+  std::vector<std::vector<std::string>> points = {std::vector<std::string>(axes.size())};
+  for (int g = 0; g < groups; ++g) {
+    std::vector<size_t> members;
+    for (size_t i = 0; i < axes.size(); ++i)
+      if (group[i] == g) members.push_back(i);
+    const size_t count = axes[members.front()].values.size();
+    std::set<std::vector<std::string>> seen;
+    for (size_t value = 0; value < count; ++value) {
+      std::vector<std::string> together;
+      for (size_t i : members) {
+        if (axes[i].values.size() != count) {
+          throw Error(where + ": [sweep] axes " + axes[members.front()].Name() + " and " +
+                      axes[i].Name() + " go together (zip) but have " + std::to_string(count) +
+                      " and " + std::to_string(axes[i].values.size()) + " values");
+        }
+        together.push_back(axes[i].values[value]);
+      }
+      if (!seen.insert(together).second) {
+        std::string text;
+        for (size_t k = 0; k < members.size(); ++k)
+          text += (k ? ", " : "") + axes[members[k]].Name() + " = " + together[k];
+        throw Error(where + ": [sweep] " + text + " is given twice");
       }
     }
-    for (size_t i = 0; i < axes.front().values.size(); ++i) {
-      std::vector<std::string> point;
-      for (const SweepAxis& axis : axes) point.push_back(axis.values[i]);
-      points.push_back(point);
-    }
-    return points;
-  }
-  points = {{}};  // the first axis outermost
-  for (const SweepAxis& axis : axes) {
     std::vector<std::vector<std::string>> grown;
     for (const auto& point : points) {
-      for (const std::string& value : axis.values) {
+      for (size_t value = 0; value < count; ++value) {
         grown.push_back(point);
-        grown.back().push_back(value);
+        for (size_t i : members) grown.back()[i] = axes[i].values[value];
       }
     }
     points = std::move(grown);
@@ -199,9 +239,12 @@ Config SweepPlan::PointConfig(size_t point, const SweepDataset& dataset) const {
   for (const std::string& assignment : dataset.train ? options.train_set : options.test_set)
     config.Set(assignment);
   for (size_t i = 0; i < axes.size(); ++i) {
+    if (!axes[i].Reaches(dataset.train)) continue;
     const bool simulator = IsSimulatorSection(axes[i].section);
-    if (simulator && dataset.train && options.simulator_axes_on == SimulatorAxesOn::kTest) continue;
-    config.Set(axes[i].Name() + "=" + points[point][i]);
+    if (simulator && axes[i].role.empty() && dataset.train &&
+        options.simulator_axes_on == SimulatorAxesOn::kTest)
+      continue;
+    config.Set(axes[i].Key() + "=" + points[point][i]);
   }
   return config;
 }
@@ -231,7 +274,8 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
     if (!names.insert(plan.axes.back().Name()).second)
       throw Error(where_of("axis") + ": [sweep] axis " + plan.axes.back().Name() + " is given twice");
   }
-  plan.points = Points(plan.axes, plan.options.combine, where_of("combine"));
+  plan.group = AxisGroups(plan.axes, plan.options, where_of("zipped"));
+  plan.points = Points(plan.axes, plan.group, where_of("axis"));
 
   for (const std::string& method : CommaList(plan.options.methods)) {
     if (method != "cpc" && method != "spc" && method != "max-spc") {

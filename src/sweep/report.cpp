@@ -104,10 +104,9 @@ std::string Findings(const SweepPlan& plan, const std::vector<Measured>& measure
     std::vector<const Measured*> line;
     for (const Measured& row : measured) {
       if (row.method != MethodLabel(method) || row.split != split) continue;
-      bool others_first = plan.options.combine == SweepCombine::kZip;
-      if (!others_first) {
-        others_first = true;
-        for (size_t i = 1; i < plan.axes.size(); ++i)
+      bool others_first = true;  // the axes not moving with the first at their first values
+      for (size_t i = 1; i < plan.axes.size(); ++i) {
+        if (plan.group[i] != plan.group[0])
           others_first = others_first && plan.points[row.point][i] == plan.axes[i].values.front();
       }
       if (others_first) line.push_back(&row);
@@ -124,8 +123,10 @@ std::string Findings(const SweepPlan& plan, const std::vector<Measured>& measure
     const bool overlap = first.summary.f1.low <= last.summary.f1.high &&
                          last.summary.f1.low <= first.summary.f1.high;
     std::string others;
-    for (size_t i = 1; i < plan.axes.size() && plan.options.combine == SweepCombine::kGrid; ++i)
-      others += (others.empty() ? " (" : ", ") + plan.axes[i].Name() + " = " + plan.axes[i].values.front();
+    for (size_t i = 1; i < plan.axes.size(); ++i) {
+      if (plan.group[i] != plan.group[0])
+        others += (others.empty() ? " (" : ", ") + plan.axes[i].Name() + " = " + plan.axes[i].values.front();
+    }
     if (!others.empty()) others += ")";
     const auto value_of = [&](const Measured* row) { return plan.points[row->point][0]; };
     text += MethodLabel(method) + "'s F on " + split + " goes from " +
@@ -144,12 +145,20 @@ std::string TableMarkdown(const SweepPlan& plan, const std::vector<Measured>& me
   const std::string title =
       plan.options.title.empty() ? "Sweep " + plan.source : plan.options.title;
   std::string text = "# " + title + "\n\n" + Findings(plan, measured);
-  text += "Axes (" + std::string(plan.options.combine == SweepCombine::kGrid ? "grid" : "zip") + "):";
-  for (const SweepAxis& axis : plan.axes) {
+  text += "Axes:";
+  for (size_t a = 0; a < plan.axes.size(); ++a) {
+    const SweepAxis& axis = plan.axes[a];
     text += " " + axis.Name() + " =";
     for (size_t i = 0; i < axis.values.size(); ++i) text += (i ? ", " : " ") + axis.values[i];
+    for (size_t b = 0; b < a; ++b) {
+      if (plan.group[b] == plan.group[a]) {
+        text += " (with " + plan.axes[b].Name() + ")";
+        break;
+      }
+    }
     text += ";";
   }
+  text += " " + std::to_string(plan.points.size()) + " points;";
   text += " trained on " + plan.datasets[0].name + (plan.options.simulator_axes_on ==
                                                             SimulatorAxesOn::kTest
                                                         ? " (simulator axes leave it unchanged)"
@@ -180,7 +189,9 @@ void Plot(const SweepPlan& plan, const std::string& dir, const std::string& titl
   const std::string temp_png = dir + "/plot.tmp." + std::to_string(::getpid()) + ".png";
   std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "/metrics.csv' '" + temp_png +
                         "' '" + title + "'";
-  for (const SweepAxis& axis : plan.axes) command += " '" + axis.Name() + "'";
+  // An axis moving with others (zip) is passed as "name=group": the script keeps their lines together.
+  for (size_t i = 0; i < plan.axes.size(); ++i)
+    command += " '" + plan.axes[i].Name() + "=" + std::to_string(plan.group[i]) + "'";
   if (std::system(command.c_str()) != 0) {
     std::remove(temp_png.c_str());
     throw Error(dir + "/plot.png: plotting failed (" + command + ")");

@@ -32,8 +32,9 @@ enum class SimulatorAxesOn { kAll, kTest };
 
 /// \brief [sweep]: what varies, on which datasets, compared how.
 struct SweepOptions {
-  std::vector<std::string> axis;  // "section.key: v1, v2, ..." (repeatable)
+  std::vector<std::string> axis;  // "[train:|test:]section.key: v1, v2, ..." (repeatable)
   SweepCombine combine = SweepCombine::kGrid;
+  std::string zipped;  // comma list of axes moving together inside the grid (e.g. error in ° and m)
   std::string train = "configs/datasets/train.ini";      // the training dataset's config
   std::string test = "configs/datasets/test_hard.ini";   // comma list of test dataset configs
   std::vector<std::string> train_set;  // "section.key=value" applied to the training dataset only
@@ -46,10 +47,16 @@ struct SweepOptions {
 };
 const OptionsBinding<SweepOptions>& SweepOptionsBinding();
 
+/// \brief "section.key: values" sets the key in every dataset; "train:section.key: values" in the
+/// training dataset only, "test:section.key: values" in the test datasets only (e.g. train on one
+/// people library and test on another).
 struct SweepAxis {
+  std::string role;  // "", "train" or "test"
   std::string section, key;
   std::vector<std::string> values;
-  std::string Name() const { return section + "." + key; }
+  std::string Key() const { return section + "." + key; }
+  std::string Name() const { return role.empty() ? Key() : role + ":" + Key(); }
+  bool Reaches(bool train_dataset) const { return role.empty() || (role == "train") == train_dataset; }
 };
 
 /// \brief One dataset of a point: its name (the config file's stem) and whether it trains.
@@ -62,6 +69,7 @@ struct SweepDataset {
 struct SweepPlan {
   SweepOptions options;
   std::vector<SweepAxis> axes;
+  std::vector<int> group;  // per axis: axes of one group move together (zip), groups form a grid
   std::vector<std::vector<std::string>> points;  // per point, one value per axis
   std::vector<SweepDataset> datasets;             // the training dataset first
   std::vector<std::string> methods;               // "cpc", "spc", "max-spc"

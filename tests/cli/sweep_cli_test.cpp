@@ -27,7 +27,7 @@ TEST_F(Sweep, BadAxesExitOneNamingThemAndWriteNothing) {
            {"descriptor.polyhedron: cube, sphere", "value 'sphere'"},
            {"scan.grid_step_m: 0.2", "reaches no stage"},
            {"descriptor.views: cpc", "chosen by [sweep] methods"},
-           {"descriptor.radius_m 0.4", "expected 'section.key: value, value, ...'"}}) {
+           {"descriptor.radius_m 0.4", "expected '[train:|test:]section.key: value, value, ...'"}}) {
     const std::string config = WriteSweep("bad.ini", "axis = " + axis + "\n", "work");
     const std::string output = Cylhon("sweep --config " + config + " --out " + out, 1);
     EXPECT_NE(output.find("axis '" + axis + "'"), std::string::npos) << output;

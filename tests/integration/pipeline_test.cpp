@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "io/calibration_file.h"
 #include "io/recording.h"
 #include "io/stores.h"
 #include "sim/assets.h"
@@ -84,6 +85,23 @@ TEST_F(Pipeline, RunsEndToEndAndEveryFrameYieldsItsSubject) {
   const std::string evaluation = Cylhon("evaluate --quiet --model " + model + " --descriptors " + descriptors + " --out " + scores);
   EXPECT_NE(evaluation.find("AUC"), std::string::npos) << evaluation;
   EXPECT_TRUE(fs::exists(scores));
+}
+
+// The calibration study's baseline (configs/sweeps/calibration.ini): calibrate.refine = false
+// writes the initial calibration as it is, and says so.
+TEST_F(Pipeline, CalibrateWithoutRefinementWritesTheInitialCalibration) {
+  const std::string out = dir_->File("unrefined.yml");
+  const std::string report = Cylhon("calibrate --recording " + recording_ + " --set calibrate.refine=false --out " + out);
+  EXPECT_NE(report.find("refine = false: wrote the initial calibration"), std::string::npos) << report;
+  const Calibration initial = ReadCalibration(recording_ + "/calibration_initial.yml");
+  const Calibration written = ReadCalibration(out);
+  ASSERT_EQ(written.kinects.size(), initial.kinects.size());
+  for (size_t i = 0; i < initial.kinects.size(); ++i) {
+    EXPECT_TRUE(written.kinects[i].world_from_kinect.ToMatrix().isApprox(
+        initial.kinects[i].world_from_kinect.ToMatrix(), 1e-12))
+        << "Kinect " << i + 1;
+  }
+  EXPECT_NE(written.provenance.find("not refined"), std::string::npos) << written.provenance;
 }
 
 TEST_F(Pipeline, ShardedDescribeMergesToTheSingleRunBytes) {
