@@ -1,17 +1,22 @@
 // `cylhon sweep` through the real binary on two tiny simulated datasets (issue 16's "done when"):
 // two axes (a simulator key and a descriptor key) give one row per point; a second run computes
-// nothing; a changed descriptor axis re-describes without re-simulating; two shards run at once
-// (racing for the shared training nodes) plus a final run equal a single run's metrics.csv byte for
-// byte. (A bad axis: tests/cli/sweep_cli_test.cpp.) Label `sweep`: CI's sanitizer pass leaves it out
-// for time (.ci/run); the stages it runs are each tested there.
+// nothing; a changed descriptor axis re-describes without re-simulating; a shard killed mid-run, then
+// two shards at once (racing for the shared training nodes), then a final run equal a single run's
+// metrics.csv byte for byte. (A bad axis: tests/cli/sweep_cli_test.cpp.) Label `sweep`: CI's
+// sanitizer pass leaves it out for time (.ci/run); the stages it runs are each tested there.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include "support/cylhon_command.h"
 #include "support/sweep_fixture.h"
@@ -71,9 +76,37 @@ TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
   EXPECT_EQ(third, (std::map<std::string, int>{{"simulate", 0}, {"calibrate", 0}, {"reconstruct", 0},
                                                 {"describe", 3}, {"train", 1}, {"evaluate", 2}}));
 
-  // Two shards at once in a fresh cache (both need the training nodes: one waits on the other's
-  // lock and finds them done), then the final run computes nothing and writes the same metrics.
+  // In a fresh cache: shard 1/2 killed (SIGKILL, with the stage it runs) once its first
+  // reconstruction is recorded; then both shards at once (both need the training nodes: one waits
+  // on the other's lock and finds them done; 1/2 resumes at its first unfinished node); then the
+  // final run computes nothing and writes the same metrics.
   const std::string sharded = WriteSweep("sharded.ini", axes, "work_sharded");
+  const pid_t killed = fork();
+  if (killed == 0) {
+    setpgid(0, 0);
+    const std::string log = dir_.File("killed.log");
+    if (!freopen(log.c_str(), "w", stdout) || !freopen(log.c_str(), "a", stderr)) _exit(126);
+    execl(CYLHON_BINARY, CYLHON_BINARY, "sweep", "--config", sharded.c_str(), "--out",
+          dir_.File("sharded").c_str(), "--shard", "1/2", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(killed, killed);
+  const auto recorded = [&](const std::string& stage) {
+    const fs::path folder = dir_.File("work_sharded") + "/" + stage;
+    if (!fs::is_directory(folder)) return 0;
+    int count = 0;
+    for (const auto& entry : fs::directory_iterator(folder))
+      count += fs::exists(entry.path() / "node.ini") ? 1 : 0;
+    return count;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (recorded("reconstruct") == 0 && std::chrono::steady_clock::now() < deadline &&
+         waitpid(killed, nullptr, WNOHANG) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(-killed, SIGKILL);
+  waitpid(killed, nullptr, 0);
+  ASSERT_GE(recorded("reconstruct"), 1) << Bytes(dir_.File("killed.log"));
+  EXPECT_EQ(recorded("evaluate"), 0) << "the shard finished before it was killed";
   std::string output;
   const std::string shard = std::string(CYLHON_BINARY) + " sweep --quiet --config " + sharded +
                             " --out " + dir_.File("sharded") + " --shard ";
