@@ -3,6 +3,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -206,7 +207,12 @@ void EnsureNode(const SweepPlan& plan, const Node& node, const StageRunner& run_
   std::vector<std::string> args = node.args;
   args.insert(args.begin() + 1, {"--config", node.dir + "/config.ini", "--threads",
                                  std::to_string(plan.threads)});
+  const auto start = std::chrono::steady_clock::now();
   run_stage(args, node.dir + "/stage.log");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Measured, so outside the record: the cost column of cost.csv, never a key.
+  WriteTextFileAtomically(node.dir + "/seconds.txt", std::to_string(seconds) + "\n");
   WriteTextFileAtomically(node.dir + "/node.ini", node.record);
   ++runs->ran[node.stage];
 }

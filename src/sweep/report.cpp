@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "classify/candidate_scores.h"
 #include "classify/scores_store.h"
@@ -93,50 +94,57 @@ std::vector<Measured> Measure(const SweepPlan& plan) {
   return measured;
 }
 
-// One sentence per method on the first test set: how F moves along the first axis (the other axes
-// at their first values), with the intervals, and whether the two ends' intervals overlap.
+// The values of the axes that do not move with the first axis, as "(a = x, b = y)" ("" for none).
+std::string OtherAxes(const SweepPlan& plan, size_t point) {
+  std::string text;
+  for (size_t i = 1; i < plan.axes.size(); ++i) {
+    if (plan.group[i] != plan.group[0])
+      text += (text.empty() ? " (" : ", ") + plan.axes[i].Name() + " = " + plan.points[point][i];
+  }
+  return text.empty() ? "" : text + ")";
+}
+
+// One sentence per method, first test set and setting of the other axes (at most kMaxLines per
+// method): how F and the AUC move along the first axis, with the intervals, and whether the two
+// ends' F intervals overlap.
 std::string Findings(const SweepPlan& plan, const std::vector<Measured>& measured) {
+  constexpr size_t kMaxLines = 6;
   if (plan.axes.empty()) return "";
   const SweepAxis& axis = plan.axes.front();
   const std::string split = plan.datasets[1].name;
   std::string text;
   for (const std::string& method : plan.methods) {
-    std::vector<const Measured*> line;
+    std::vector<std::string> settings;  // the other axes' values, in the order first seen
+    std::map<std::string, std::vector<const Measured*>> lines;
     for (const Measured& row : measured) {
       if (row.method != MethodLabel(method) || row.split != split) continue;
-      bool others_first = true;  // the axes not moving with the first at their first values
-      for (size_t i = 1; i < plan.axes.size(); ++i) {
-        if (plan.group[i] != plan.group[0])
-          others_first = others_first && plan.points[row.point][i] == plan.axes[i].values.front();
-      }
-      if (others_first) line.push_back(&row);
+      const std::string setting = OtherAxes(plan, row.point);
+      if (!lines.count(setting)) settings.push_back(setting);
+      lines[setting].push_back(&row);
     }
-    if (line.size() < 2) continue;
-    const Measured& first = *line.front();
-    const Measured& last = *line.back();
-    const auto lowest = *std::min_element(line.begin(), line.end(), [](const auto* a, const auto* b) {
-      return a->summary.f1.value < b->summary.f1.value;
-    });
-    const auto highest = *std::max_element(line.begin(), line.end(), [](const auto* a, const auto* b) {
-      return a->summary.f1.value < b->summary.f1.value;
-    });
-    const bool overlap = first.summary.f1.low <= last.summary.f1.high &&
-                         last.summary.f1.low <= first.summary.f1.high;
-    std::string others;
-    for (size_t i = 1; i < plan.axes.size(); ++i) {
-      if (plan.group[i] != plan.group[0])
-        others += (others.empty() ? " (" : ", ") + plan.axes[i].Name() + " = " + plan.axes[i].values.front();
+    for (size_t k = 0; k < settings.size() && k < kMaxLines; ++k) {
+      const std::vector<const Measured*>& line = lines[settings[k]];
+      if (line.size() < 2) continue;
+      const Measured& first = *line.front();
+      const Measured& last = *line.back();
+      const auto by_f = [](const Measured* a, const Measured* b) {
+        return a->summary.f1.value < b->summary.f1.value;
+      };
+      const Measured* lowest = *std::min_element(line.begin(), line.end(), by_f);
+      const Measured* highest = *std::max_element(line.begin(), line.end(), by_f);
+      const bool overlap = first.summary.f1.low <= last.summary.f1.high &&
+                           last.summary.f1.low <= first.summary.f1.high;
+      const auto value_of = [&](const Measured* row) { return plan.points[row->point][0]; };
+      text += MethodLabel(method) + "'s F on " + split + settings[k] + " goes from " +
+              WithInterval(first.summary.f1) + " at " + axis.Name() + " = " + value_of(&first) +
+              " to " + WithInterval(last.summary.f1) + " at " + value_of(&last) + " (highest " +
+              Fixed(highest->summary.f1.value) + " at " + value_of(highest) + ", lowest " +
+              Fixed(lowest->summary.f1.value) + " at " + value_of(lowest) + "; AUC " +
+              WithInterval(first.summary.auc) + " to " + WithInterval(last.summary.auc) + "): " +
+              (overlap ? "the two ends' F intervals overlap, so this test set cannot tell them apart."
+                       : "the two ends' F intervals do not overlap.") +
+              "\n\n";
     }
-    if (!others.empty()) others += ")";
-    const auto value_of = [&](const Measured* row) { return plan.points[row->point][0]; };
-    text += MethodLabel(method) + "'s F on " + split + " goes from " +
-            WithInterval(first.summary.f1) + " at " + axis.Name() + " = " + value_of(&first) +
-            " to " + WithInterval(last.summary.f1) + " at " + value_of(&last) + others +
-            " (highest " + Fixed(highest->summary.f1.value) + " at " + value_of(highest) +
-            ", lowest " + Fixed(lowest->summary.f1.value) + " at " + value_of(lowest) + "); " +
-            (overlap ? "the two ends' intervals overlap, so this test set cannot tell them apart."
-                     : "the two ends' intervals do not overlap.") +
-            "\n\n";
   }
   return text;
 }
@@ -166,7 +174,8 @@ std::string TableMarkdown(const SweepPlan& plan, const std::vector<Measured>& me
           ", tested on";
   for (size_t d = 1; d < plan.datasets.size(); ++d) text += (d > 1 ? ", " : " ") + plan.datasets[d].name;
   text += ". Intervals: bootstrap percentile ([eval]). Config: " + plan.source +
-          "; every number in metrics.csv, the curves in plot.png.\n\n";
+          "; every number in metrics.csv, the curves in plot.png, each stage's measured wall time "
+          "per point in cost.csv.\n\n";
   text += "| point |";
   for (const SweepAxis& axis : plan.axes) text += " " + axis.Name() + " |";
   text += " method | test set | F [interval] | AUC [interval] | precision | recall | humans | objects |\n|---|";
@@ -201,6 +210,35 @@ void Plot(const SweepPlan& plan, const std::string& dir, const std::string& titl
   if (error) throw Error(dir + "/plot.png: cannot move the finished plot into place: " + error.message());
 }
 
+// cost.csv: per point and stage, the wall seconds its nodes took when they ran (seconds.txt), summed
+// over the point's datasets; a node shared with an earlier point counts for each point using it.
+// Measured on whatever machine ran the node, so kept out of metrics.csv and table.md.
+std::string CostCsv(const SweepPlan& plan) {
+  std::string text = "point,setting,stage,nodes,seconds\n";
+  for (size_t point = 0; point < plan.points.size(); ++point) {
+    std::map<std::string, std::pair<int, double>> per_stage;
+    for (const Node& node : PointNodes(plan, point)) {
+      double seconds = NAN;
+      try {
+        seconds = std::stod(ReadTextFile(node.dir + "/seconds.txt"));
+      } catch (const std::exception&) {
+      }
+      auto& [nodes, total] = per_stage[node.stage];
+      ++nodes;
+      total += seconds;
+    }
+    for (const auto& stage : GraphStages()) {
+      const auto it = per_stage.find(stage.name);
+      if (it == per_stage.end()) continue;
+      char seconds[32];
+      std::snprintf(seconds, sizeof(seconds), "%.2f", it->second.second);
+      text += std::to_string(point + 1) + ",\"" + plan.PointLabel(point) + "\"," + stage.name + "," +
+              std::to_string(it->second.first) + "," + seconds + "\n";
+    }
+  }
+  return text;
+}
+
 }  // namespace
 
 void WriteSweepResults(const SweepPlan& plan, const std::string& out_dir) {
@@ -218,6 +256,7 @@ void WriteSweepResults(const SweepPlan& plan, const std::string& out_dir) {
   fs::create_directories(out_dir);
   WriteMetricsCsv(out_dir + "/metrics.csv", rows);
   WriteTextFileAtomically(out_dir + "/table.md", TableMarkdown(plan, measured));
+  WriteTextFileAtomically(out_dir + "/cost.csv", CostCsv(plan));
   std::string run_ini = "# cylhon sweep: the effective configuration (" + plan.source + ")\n" +
                         plan.config_text;
   WriteTextFileAtomically(out_dir + "/run.ini", run_ini);

@@ -113,7 +113,8 @@ SweepRuns RunSweepStages(const SweepPlan& plan, const StageRunner& run_stage, co
 
 /// \brief From the cached scores of every point: metrics.csv (one row per point × method × test
 /// set, bootstrap intervals), table.md (the finding in a sentence, then the table), plot.png (each
-/// metric against each axis, the interval as a band), run.ini and commit.txt, into `out_dir`, each
+/// metric against each axis, the interval as a band), cost.csv (each stage's measured wall time per
+/// point), run.ini and commit.txt, into `out_dir`, each
 /// written whole under a temporary name. Throws naming the first point whose nodes are not done.
 void WriteSweepResults(const SweepPlan& plan, const std::string& out_dir);
 

@@ -58,7 +58,8 @@ TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
                             "\"kinect.disparity_sigma_px=0.05, descriptor.radius_m=0.4\""})
     EXPECT_NE(metrics.find(value), std::string::npos) << metrics;
   const std::string table = Bytes(out + "/table.md");
-  EXPECT_NE(table.find("CPC's F on sweep_test goes from "), std::string::npos) << table;
+  EXPECT_NE(table.find("CPC's F on sweep_test (descriptor.radius_m = 0.4) goes from "), std::string::npos)
+      << table;
   EXPECT_TRUE(fs::exists(out + "/run.ini") && fs::exists(out + "/commit.txt"));
 
   // Again: every node is cached, the results the same bytes.
