@@ -192,15 +192,23 @@ std::string TableMarkdown(const SweepPlan& plan, const std::vector<Measured>& me
   return text;
 }
 
+// One shell word: in single quotes, each single quote of the text as '\''.
+std::string ShellWord(const std::string& text) {
+  std::string word = "'";
+  for (char c : text) word += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return word + "'";
+}
+
 void Plot(const SweepPlan& plan, const std::string& dir, const std::string& title) {
   const std::string script = std::string(CYLHON_SOURCE_DIR) + "/scripts/plot_sweep.py";
   // matplotlib picks the format from the name: the temporary name keeps ".png".
   const std::string temp_png = dir + "/plot.tmp." + std::to_string(::getpid()) + ".png";
-  std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "/metrics.csv' '" + temp_png +
-                        "' '" + title + "'";
+  std::string command = "/usr/bin/python3 " + ShellWord(script) + " " +
+                        ShellWord(dir + "/metrics.csv") + " " + ShellWord(temp_png) + " " +
+                        ShellWord(title);
   // An axis moving with others (zip) is passed as "name=group": the script keeps their lines together.
   for (size_t i = 0; i < plan.axes.size(); ++i)
-    command += " '" + plan.axes[i].Name() + "=" + std::to_string(plan.group[i]) + "'";
+    command += " " + ShellWord(plan.axes[i].Name() + "=" + std::to_string(plan.group[i]));
   if (std::system(command.c_str()) != 0) {
     std::remove(temp_png.c_str());
     throw Error(dir + "/plot.png: plotting failed (" + command + ")");

@@ -61,6 +61,8 @@ TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
   EXPECT_NE(table.find("CPC's F on sweep_test (descriptor.radius_m = 0.4) goes from "), std::string::npos)
       << table;
   EXPECT_TRUE(fs::exists(out + "/run.ini") && fs::exists(out + "/commit.txt"));
+  EXPECT_TRUE(fs::exists(out + "/plot.png") && fs::exists(out + "/cost.csv"));  // a title with a '
+  EXPECT_NE(table.find("# A sweep's title, quoted\n"), std::string::npos) << table;
 
   // Again: every node is cached, the results the same bytes.
   const auto second = StageRuns(Cylhon("sweep --config " + config + " --out " + out));

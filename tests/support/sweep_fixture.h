@@ -44,7 +44,7 @@ class Sweep : public ::testing::Test {
     const std::string path = dir_.File(name);
     std::ofstream(path) << "[sweep]\n" << axes << "train = " << dir_.File("sweep_train.ini")
                         << "\ntest = " << dir_.File("sweep_test.ini")
-                        << "\nsimulator_axes_on = test\nmethods = cpc\nplot = false\nwork_dir = "
+                        << "\nsimulator_axes_on = test\nmethods = cpc\ntitle = A sweep's title, quoted\nwork_dir = "
                         << dir_.File(work) << "\n[dataset]\ngenerated_assets = " << assets_
                         << "\n[svm]\ngrid_search = false\n[eval]\nbootstrap_replicates = 20\n";
     return path;
