@@ -332,8 +332,8 @@ void RunDetection(const ExperimentContext& context) {
   const ReconstructOptions reconstruct = ReconstructOptionsBinding().Parse(context.config);
   ScanOptions scan = ScanOptionsBinding().Parse(context.config);
   scan.min_score = options.detection_min_score;  // everything above the floor, for the curves
-  const std::vector<std::string> datasets = SplitList(options.detection_datasets);
-  const std::vector<std::string> methods = SplitList(options.detection_methods);
+  const std::vector<std::string> datasets = SplitCommaList(options.detection_datasets);
+  const std::vector<std::string> methods = SplitCommaList(options.detection_methods);
   for (const std::string& method : methods) {
     if (std::find(kMethods.begin(), kMethods.end(), method) == kMethods.end())
       throw Error("[experiment] detection_methods: '" + method +

@@ -21,7 +21,7 @@ void RunFig11(const ExperimentContext& context) {
   const DescriptorSet train_cpc = SelectViews(train_all, false);
   const DescriptorSet train_spc = SelectViews(train_all, true);
   const std::string key = binding.Format(options);
-  const std::vector<std::string> splits = SplitList(setup.experiment.test_datasets);
+  const std::vector<std::string> splits = SplitCommaList(setup.experiment.test_datasets);
 
   std::vector<MetricsRow> rows, breakdown_rows;
   std::vector<LabelledRoc> curves;

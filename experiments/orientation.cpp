@@ -14,13 +14,13 @@ void RunOrientation(const ExperimentContext& context) {
   std::vector<MetricsRow> rows;
   std::string table_rows, verdict;
   SweepShard sweep(context);
-  for (const std::string& count_text : SplitList(setup.experiment.orientation_hypotheses)) {
+  for (const std::string& count_text : SplitCommaList(setup.experiment.orientation_hypotheses)) {
     if (!sweep.Owns()) continue;
     Config one = context.config;
     one.Set("descriptor.hypotheses=" + count_text);
     const DescriptorOptions options = binding.Parse(one);
     const DescriptorSet train = SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
-    for (const std::string& split : SplitList(setup.experiment.test_datasets)) {
+    for (const std::string& split : SplitCommaList(setup.experiment.test_datasets)) {
       const DescriptorSet test = SelectViews(CachedDescriptors(setup, split, options), false);
       const auto scores = TrainAndScore(setup, train, test, svm, "train|" + binding.Format(options));
       std::vector<double> estimate, truth;

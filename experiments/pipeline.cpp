@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/text.h"
 #include "core/version.h"
 #include "descriptor/describe.h"
 #include "eval/metrics.h"
@@ -32,12 +33,6 @@ namespace cylhon {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Hex(uint64_t value) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(value));
-  return buffer;
-}
 
 // Identifies a file's version: its path, size and modification time.
 std::string FileIdentity(const std::string& path) {
@@ -106,7 +101,7 @@ DescriptorSet CachedDescriptors(const ExperimentSetup& setup, const std::string&
   const std::string candidates_path = CandidatesPath(setup.experiment, dataset);
   const std::string key = DescriptorOptionsBinding().Format(options) + FileIdentity(candidates_path);
   const std::string path =
-      setup.experiment.work_dir + "/descriptors/" + dataset + "-" + Hex(StableHash(key)) + ".h5";
+      setup.experiment.work_dir + "/descriptors/" + dataset + "-" + Hex64(StableHash(key)) + ".h5";
   if (UsableCachedStore(path, key)) return ReadDescriptors(path);
   DescribeStats stats;
   DescriptorSet set =
@@ -170,7 +165,7 @@ SvmOptions ChooseHyperParameters(const ExperimentSetup& setup, const DescriptorS
   // "ties=" names the tie rule: a choice cached before it (broken by float noise) is not reused.
   const std::string key = cache_key + SvmKey(svm) + "ties=" + TieToleranceText() + ",smallest C,smallest gamma";
   const std::string path =
-      setup.experiment.work_dir + "/models/" + Hex(StableHash(key, setup.seed)) + ".grid";
+      setup.experiment.work_dir + "/models/" + Hex64(StableHash(key, setup.seed)) + ".grid";
   if (UsableCachedFile(path, key)) {
     std::ifstream file(path);
     GridChoice cached;
@@ -215,7 +210,7 @@ std::vector<CandidateScore> TrainAndScore(const ExperimentSetup& setup, const De
   svm.grid_search = false;
   const std::string key = cache_key + SvmKey(svm);
   const std::string path =
-      setup.experiment.work_dir + "/models/" + Hex(StableHash(key, setup.seed)) + ".svm";
+      setup.experiment.work_dir + "/models/" + Hex64(StableHash(key, setup.seed)) + ".svm";
   SvmModel model;
   if (UsableCachedFile(path, key)) {
     model = SvmModel::Load(path);
@@ -256,18 +251,6 @@ LabelledRoc Roc(const std::vector<CandidateScore>& scores, const std::string& me
     is_human.push_back(score.label == 1);
   }
   return {method, split, setting, RocCurve(values, is_human)};
-}
-
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, ',')) {
-    const auto begin = part.find_first_not_of(" \t");
-    if (begin == std::string::npos) continue;
-    parts.push_back(part.substr(begin, part.find_last_not_of(" \t") - begin + 1));
-  }
-  return parts;
 }
 
 std::string Fixed3(double value) {

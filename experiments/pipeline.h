@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "classify/candidate_scores.h"
+#include "core/text.h"
 #include "classify/svm_options.h"
 #include "descriptor/descriptor.h"
 #include "eval/eval_options.h"
@@ -109,8 +110,6 @@ void WriteResults(const ExperimentContext& context, const ExperimentSetup& setup
                   const std::vector<MetricsRow>& rows, const std::vector<LabelledRoc>& curves,
                   const std::string& table_markdown, const std::string& roc_title);
 
-/// \brief "a,b,c" -> {"a","b","c"} (trimmed, empties dropped).
-std::vector<std::string> SplitList(const std::string& text);
 /// \brief A markdown table of rows' fixed columns (method, split, setting, P, R, F, AUC); breakdown
 /// rows (a `breakdown` column, experiments/breakdowns.h) are left out.
 std::string MetricsMarkdown(const std::vector<MetricsRow>& rows);

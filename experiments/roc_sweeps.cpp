@@ -20,7 +20,7 @@ void RunRocSweep(const ExperimentContext& context, const std::string& key,
   GridChoice grid;
   const SvmOptions svm = DefaultHyperParameters(setup, &grid);
   const std::string paper_value = binding.FormatKey(setup.descriptor, key);
-  const std::vector<std::string> splits = SplitList(setup.experiment.test_datasets);
+  const std::vector<std::string> splits = SplitCommaList(setup.experiment.test_datasets);
   std::vector<DifficultyLabels> labels;
   for (const std::string& split : splits)
     labels.push_back(ReadDifficultyLabels(setup.experiment, split));
@@ -31,7 +31,7 @@ void RunRocSweep(const ExperimentContext& context, const std::string& key,
   std::map<std::string, std::map<std::string, std::vector<CandidateScore>>> scores_of;
   std::vector<std::string> swept;
   SweepShard sweep(context);
-  for (const std::string& value : SplitList(values_text)) {
+  for (const std::string& value : SplitCommaList(values_text)) {
     if (!sweep.Owns()) continue;
     Config one = context.config;
     one.Set("descriptor." + key + "=" + value);

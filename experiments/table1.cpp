@@ -39,12 +39,12 @@ void RunTable1(const ExperimentContext& context) {
   const ExperimentSetup setup = ExperimentSetup::From(context);
   const auto& binding = DescriptorOptionsBinding();
   const std::vector<Axis> axes = {
-      {"radius_m", SplitList(setup.experiment.radius_values)},
-      {"polyhedron", SplitList(setup.experiment.polyhedra)},
-      {"radial_cuts", SplitList(setup.experiment.radial_values)},
-      {"azimuth_cuts", SplitList(setup.experiment.azimuth_values)},
-      {"axial_cuts", SplitList(setup.experiment.axial_values)},
-      {"height_m", SplitList(setup.experiment.height_values)},
+      {"radius_m", SplitCommaList(setup.experiment.radius_values)},
+      {"polyhedron", SplitCommaList(setup.experiment.polyhedra)},
+      {"radial_cuts", SplitCommaList(setup.experiment.radial_values)},
+      {"azimuth_cuts", SplitCommaList(setup.experiment.azimuth_values)},
+      {"axial_cuts", SplitCommaList(setup.experiment.axial_values)},
+      {"height_m", SplitCommaList(setup.experiment.height_values)},
   };
 
   // C and γ: one subject-grouped search on the fit part at the paper's configuration, reused.
@@ -94,12 +94,12 @@ void RunTable1(const ExperimentContext& context) {
   std::string test_table, verdict;
   std::vector<MetricsRow> breakdown_rows;
   std::vector<DifficultyLabels> labels;
-  for (const std::string& split : SplitList(setup.experiment.test_datasets))
+  for (const std::string& split : SplitCommaList(setup.experiment.test_datasets))
     labels.push_back(ReadDifficultyLabels(setup.experiment, split));
   for (const auto& [setting, options] :
        std::vector<std::pair<std::string, DescriptorOptions>>{{"chosen", chosen}, {"paper-table1", setup.descriptor}}) {
     const DescriptorSet train = SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
-    const std::vector<std::string> splits = SplitList(setup.experiment.test_datasets);
+    const std::vector<std::string> splits = SplitCommaList(setup.experiment.test_datasets);
     for (size_t s = 0; s < splits.size(); ++s) {
       const std::string& split = splits[s];
       const DescriptorSet test = SelectViews(CachedDescriptors(setup, split, options), false);
@@ -119,7 +119,7 @@ void RunTable1(const ExperimentContext& context) {
 
   rows.insert(rows.end(), breakdown_rows.begin(), breakdown_rows.end());
   std::vector<BreakdownColumn> columns;
-  for (const std::string& split : SplitList(setup.experiment.test_datasets))
+  for (const std::string& split : SplitCommaList(setup.experiment.test_datasets))
     columns.push_back({"cylhon", split, "paper-table1", split});
   const std::string table =
       "# Table 1 — descriptor parameters (chosen on a subject-disjoint validation split of `" +

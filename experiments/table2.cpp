@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/text.h"
 #include "experiments/cache_entry.h"
 #include "experiments/breakdowns.h"
 #include "experiments/verdicts.h"
@@ -152,10 +153,8 @@ DescriptorSet CachedGlobal(const ExperimentSetup& setup, const std::string& data
   const std::string candidates_path = CandidatesPath(setup.experiment, dataset);
   const std::string key = GlobalDescriptorName(kind) + "|" + std::to_string(setup.seed) + "|" +
                           FileIdentity(candidates_path);
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(StableHash(key)));
   const std::string path = setup.experiment.work_dir + "/descriptors/" + dataset + "-" +
-                           GlobalDescriptorName(kind) + "-" + hex + ".h5";
+                           GlobalDescriptorName(kind) + "-" + Hex64(StableHash(key)) + ".h5";
   if (UsableCachedStore(path, key)) return ReadDescriptors(path);
   spdlog::info("table2: {} of {}", GlobalDescriptorName(kind), dataset);
   DescriptorSet set = DescribeGlobal(ReadCandidates(candidates_path), kind, setup.seed);

@@ -8,6 +8,7 @@
 
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/text.h"
 #include "core/version.h"
 #include "io/stores.h"
 
@@ -63,9 +64,7 @@ std::string InputsHash(const CommandContext& context, const std::vector<std::str
       hash = StableHash(std::string_view(buffer.data(), static_cast<size_t>(file.gcount())), hash);
     }
   }
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
-  return text;
+  return Hex64(hash);
 }
 
 bool OutputUpToDate(const CommandContext& context, const std::string& out_path, const std::string& hash) {

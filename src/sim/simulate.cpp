@@ -19,6 +19,7 @@
 #include "core/log.h"
 #include "core/parallel.h"
 #include "core/rng.h"
+#include "core/text.h"
 #include "core/termination.h"
 #include "io/calibration_file.h"
 #include "io/oni.h"
@@ -116,18 +117,6 @@ SimulateOptions ParseSimulateOptions(const Config& config) {
 
 namespace {
 
-std::vector<std::string> SplitComma(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    const size_t begin = item.find_first_not_of(" \t");
-    if (begin == std::string::npos) continue;
-    items.push_back(item.substr(begin, item.find_last_not_of(" \t") - begin + 1));
-  }
-  return items;
-}
-
 double WrapDeg(double deg) {
   deg = std::fmod(deg, 360.0);
   return deg < 0 ? deg + 360.0 : deg;
@@ -158,7 +147,7 @@ bool IsTestPerson(const AssetCatalog& catalog, const AssetEntry& person, double 
 std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog,
                                          const DatasetOptions& options) {
   std::vector<const AssetEntry*> pool;
-  for (const std::string& pose : SplitComma(options.human_poses)) {
+  for (const std::string& pose : SplitCommaList(options.human_poses)) {
     static const std::set<std::string> kPoses = {"standing", "holding", "sitting", "lying"};
     if (!kPoses.count(pose)) {
       throw Error("[dataset] human_poses: unknown pose '" + pose +
@@ -185,9 +174,9 @@ std::vector<const AssetEntry*> HumanPool(const AssetCatalog& catalog,
 std::vector<const AssetEntry*> ObjectPool(const AssetCatalog& catalog,
                                           const DatasetOptions& options) {
   std::vector<const AssetEntry*> pool;
-  const std::vector<std::string> ids = SplitComma(options.object_ids);
-  const std::vector<std::string> excluded_ids = SplitComma(options.exclude_object_ids);
-  const std::vector<std::string> excluded_categories = SplitComma(options.exclude_categories);
+  const std::vector<std::string> ids = SplitCommaList(options.object_ids);
+  const std::vector<std::string> excluded_ids = SplitCommaList(options.exclude_object_ids);
+  const std::vector<std::string> excluded_categories = SplitCommaList(options.exclude_categories);
   for (const std::string& id : excluded_ids) catalog.Get(id);  // unknown ids are errors
   const auto excluded = [&](const AssetEntry& entry) {
     return std::count(excluded_ids.begin(), excluded_ids.end(), entry.id) > 0;
@@ -240,7 +229,7 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
   std::shared_ptr<const People> loaded;
   const bool extra_people = dataset.human_captures > 0 && scene.extra_people_max > 0;
   if (dataset.human_captures > 0 && (makehuman_people || extra_people)) {
-    families = ParsePoseFamilies(SplitComma(dataset.makehuman_poses), "[dataset] makehuman_poses");
+    families = ParsePoseFamilies(SplitCommaList(dataset.makehuman_poses), "[dataset] makehuman_poses");
     if (people == nullptr) {
       loaded = People::Load(dataset.body_data_dir);
       people = loaded.get();
@@ -248,7 +237,7 @@ std::vector<SessionPlan> PlanSessions(const SimulateOptions& options, const Asse
   }
   // The furniture seated people sit on, measured once.
   std::vector<Seat> seats;
-  for (const std::string& id : SplitComma(options.scene.seat_ids)) {
+  for (const std::string& id : SplitCommaList(options.scene.seat_ids)) {
     Seat seat;
     seat.asset_id = id;
     try {

@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "core/text.h"
 #include "core/version.h"
 #include "sweep/stage_graph.h"
 
@@ -20,26 +21,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Hex(uint64_t value) {
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
-  return text;
-}
-
 // The config text a stage sees: [run] seed and the sections of this stage and every earlier one.
 std::string StageConfigText(const Config& config, int stage) {
-  std::string text;
+  std::vector<std::pair<std::string, std::string>> omit;
   for (const auto& [section, keys] : config.sections()) {
     const int owner = StageOfSection(section);
-    if (owner < 0 || owner > stage) continue;
-    text += "[" + section + "]\n";
     for (const auto& [key, value] : keys) {
-      if (section == "run" && key != "seed") continue;
-      const bool comment_like = !value.text.empty() && (value.text[0] == '#' || value.text[0] == ';');
-      text += key + (comment_like ? " =" : " = ") + value.text + "\n";
+      if (owner < 0 || owner > stage || (section == "run" && key != "seed"))
+        omit.emplace_back(section, key);
     }
   }
-  return text;
+  return config.ToText(omit);
 }
 
 int StageIndex(const std::string& name) {
@@ -61,7 +53,7 @@ Node MakeNode(const SweepPlan& plan, const std::string& stage, const std::string
                 "\n[options]\n" + node.config_text + "[parents]\n";
   for (const Node* parent : parents) node.record += parent->stage + " = " + parent->dir + "\n";
   // The parents' directories are named by their own hashes: the record covers the whole chain.
-  node.dir = plan.options.work_dir + "/" + stage + "/" + name + "-" + Hex(StableHash(node.record));
+  node.dir = plan.options.work_dir + "/" + stage + "/" + name + "-" + Hex64(StableHash(node.record));
   return node;
 }
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/text.h"
 #include "sweep/stage_graph.h"
 
 namespace cylhon {
@@ -85,24 +86,6 @@ namespace {
 using sweep_detail::StageOfSection;
 namespace fs = std::filesystem;
 
-std::string Trimmed(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return "";
-  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
-}
-
-std::vector<std::string> CommaList(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t end = std::min(text.find(',', start), text.size());
-    const std::string item = Trimmed(text.substr(start, end - start));
-    if (!item.empty()) items.push_back(item);
-    start = end + 1;
-  }
-  return items;
-}
-
 bool IsSimulatorSection(const std::string& section) {
   return StageOfSection(section) == 0 && section != "run";
 }
@@ -110,21 +93,21 @@ bool IsSimulatorSection(const std::string& section) {
 // "section.key: v1, v2" -> an axis whose every value its key accepts.
 SweepAxis ParseAxis(const std::string& text, const std::string& where, const Schema& schema) {
   const std::string prefix = where + ": [sweep] axis '" + text + "': ";
-  std::string role, rest = Trimmed(text);
+  std::string role, rest = TrimBlanks(text);
   for (const char* prefix_role : {"train", "test"}) {
     const std::string tag = std::string(prefix_role) + ":";
     if (rest.rfind(tag, 0) == 0) {
       role = prefix_role;
-      rest = Trimmed(rest.substr(tag.size()));
+      rest = TrimBlanks(rest.substr(tag.size()));
     }
   }
   const auto colon = rest.find(':');
-  const std::string name = Trimmed(rest.substr(0, colon));
+  const std::string name = TrimBlanks(rest.substr(0, colon));
   const auto dot = name.find('.');
   if (colon == std::string::npos || dot == std::string::npos) {
     throw Error(prefix + "expected '[train:|test:]section.key: value, value, ...'");
   }
-  SweepAxis axis{role, name.substr(0, dot), name.substr(dot + 1), CommaList(rest.substr(colon + 1))};
+  SweepAxis axis{role, name.substr(0, dot), name.substr(dot + 1), SplitCommaList(rest.substr(colon + 1))};
   const SectionSpec* section = schema.Find(axis.section);
   if (section == nullptr) {
     std::vector<std::string> names;
@@ -166,7 +149,7 @@ SweepAxis ParseAxis(const std::string& text, const std::string& where, const Sch
 std::vector<int> AxisGroups(const std::vector<SweepAxis>& axes, const SweepOptions& options,
                             const std::string& where) {
   std::vector<int> group(axes.size(), -1);
-  const std::vector<std::string> zipped = CommaList(options.zipped);
+  const std::vector<std::string> zipped = SplitCommaList(options.zipped);
   for (const std::string& name : zipped) {
     if (std::none_of(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.Name() == name; }))
       throw Error(where + ": [sweep] zipped: '" + name + "' is not one of the axes");
@@ -277,7 +260,7 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
   plan.group = AxisGroups(plan.axes, plan.options, where_of("zipped"));
   plan.points = Points(plan.axes, plan.group, where_of("axis"));
 
-  for (const std::string& method : CommaList(plan.options.methods)) {
+  for (const std::string& method : SplitCommaList(plan.options.methods)) {
     if (method != "cpc" && method != "spc" && method != "max-spc") {
       throw Error(where_of("methods") + ": [sweep] methods: '" + method +
                   "' is not one of cpc, spc, max-spc");
@@ -297,7 +280,7 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
     plan.datasets.push_back({name, path, train});
   };
   add_dataset(plan.options.train, true, "train");
-  for (const std::string& path : CommaList(plan.options.test)) add_dataset(path, false, "test");
+  for (const std::string& path : SplitCommaList(plan.options.test)) add_dataset(path, false, "test");
 
   for (const auto& [key, assignments] : {std::make_pair("train_set", plan.options.train_set),
                                          std::make_pair("test_set", plan.options.test_set)}) {

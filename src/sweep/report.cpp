@@ -60,6 +60,8 @@ std::vector<Measured> Measure(const SweepPlan& plan) {
   std::vector<Measured> measured;
   for (size_t point = 0; point < plan.points.size(); ++point) {
     const std::vector<Node> nodes = PointNodes(plan, point);
+    std::map<std::string, std::vector<CandidateScore>> scores_of;  // per evaluate node: spc and
+                                                                    // max-spc read one file once
     for (const std::string& method : plan.methods) {
       for (size_t d = 1; d < plan.datasets.size(); ++d) {
         const SweepDataset& dataset = plan.datasets[d];
@@ -72,7 +74,10 @@ std::vector<Measured> Measure(const SweepPlan& plan) {
         const EvalOptions eval = EvalOptionsBinding().Parse(plan.PointConfig(point, dataset));
         std::vector<double> values;
         std::vector<bool> is_human;
-        for (const CandidateScore& score : MethodScores(method, ReadScores(node.Output()).scores)) {
+        auto scores = scores_of.find(node.dir);
+        if (scores == scores_of.end())
+          scores = scores_of.emplace(node.dir, ReadScores(node.Output()).scores).first;
+        for (const CandidateScore& score : MethodScores(method, scores->second)) {
           if (score.label != 0 && score.label != 1) continue;
           values.push_back(score.score);
           is_human.push_back(score.label == 1);
