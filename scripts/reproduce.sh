@@ -3,9 +3,10 @@
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
 #   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--models-only]
 # --models-only: only the shipped detectors (models/), from the train candidates already in WORK.
-# JOBS > 1 runs the shards of each batch stage in parallel on this machine (simulate into one folder;
-# reconstruct into candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`), waiting for every shard
-# and stopping when one failed.
+# JOBS > 1 runs the shards of each batch stage in parallel on this machine (reconstruct into
+# candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`), waiting for every shard and stopping
+# when one failed. simulate instead runs as one process on max(JOBS, cores) threads (in shards only
+# to resume a folder an earlier version left sharded).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=build
@@ -73,12 +74,16 @@ done
 for dataset in "${DATASETS[@]}"; do
   [[ $MODELS_ONLY -eq 0 ]] || break
   recording=$WORK/recordings/$dataset
-  if [[ -f $recording.incomplete || ( $JOBS -gt 1 && ! -f $recording/recording.ini ) ]]; then
-    log "simulate $dataset ($((JOBS > 1 ? JOBS : 2)) shards)"
+  if [[ -f $recording.incomplete ]]; then
+    log "simulate $dataset (resuming its $((JOBS > 1 ? JOBS : 2)) shards)"
     simulate_sharded "$dataset" "$recording"
   elif [[ ! -f $recording/recording.ini ]]; then
+    # One process on every core: each shard would plan (and label) every session again, and the
+    # labelling is a third of the simulation. A killed run leaves RECORDING.tmp.<pid>, removed here.
     log "simulate $dataset"
-    "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording" --threads "$NPROC"
+    rm -rf "$recording".tmp.*
+    "$CYLHON" simulate --config "configs/datasets/$dataset.ini" --out "$recording" \
+      --threads "$((JOBS > NPROC ? JOBS : NPROC))"
   fi
   # Calibration takes seconds and is deterministic: it reruns so a changed calibrate reaches the
   # results (the same bytes again => reconstruct below sees the same inputs and skips).

@@ -26,28 +26,57 @@ int64_t SubjectPixels(const Scene& scene, int target, const std::vector<KinectPo
   return pixels;
 }
 
+/// Distance from `p` to the box [low, high] (0 inside): a lower bound of its distance to anything
+/// inside the box.
+float BoxDistance(const Eigen::Vector3f& p, const Eigen::Vector3f& low, const Eigen::Vector3f& high) {
+  const Eigen::Vector3f gap = (low - p).cwiseMax(p - high).cwiseMax(0.0f);
+  return gap.norm();
+}
+
 /// Smallest distance from the subject's vertices to the clutter meshes' triangles, searched in 0.5
-/// m cells around each vertex (every triangle within 0.5 m of a vertex is seen).
+/// m cells around each vertex (every triangle within 0.5 m of a vertex is seen). A triangle whose
+/// bounding box is farther than the nearest distance found so far cannot lower it and is skipped
+/// (the slack covers float rounding many times over), and so is a whole cell whose triangles' box is:
+/// the result is the exhaustive minimum.
 double NearestObject(const Scene& scene, const std::vector<int>& clutter) {
   constexpr float kCell = 0.5f;
+  constexpr double kSlack = 1e-5;  // m
   using Key = std::array<int, 3>;
   auto key = [](const Eigen::Vector3f& p) {
     return Key{static_cast<int>(std::floor(p.x() / kCell)),
                static_cast<int>(std::floor(p.y() / kCell)),
                static_cast<int>(std::floor(p.z() / kCell))};
   };
-  std::map<Key, std::vector<std::pair<int, int>>> grid;  // cell -> (mesh, triangle)
+  struct Triangle {
+    Eigen::Vector3f low, high;
+    const Eigen::Vector3f *a, *b, *c;
+  };
+  struct Cell {
+    Eigen::Vector3f low = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+    Eigen::Vector3f high = -low;
+    std::vector<int> triangles;  // indices into `triangles`
+  };
+  std::vector<Triangle> triangles;
+  std::map<Key, Cell> grid;
   for (int m : clutter) {
     const Mesh& mesh = scene.meshes[m];
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-      Eigen::Vector3f low = mesh.vertices[mesh.triangles[t][0]], high = low;
+      const auto& tri = mesh.triangles[t];
+      Triangle triangle{mesh.vertices[tri[0]], mesh.vertices[tri[0]], &mesh.vertices[tri[0]],
+                        &mesh.vertices[tri[1]], &mesh.vertices[tri[2]]};
       for (int k = 1; k < 3; ++k)
-        low = low.cwiseMin(mesh.vertices[mesh.triangles[t][k]]),
-        high = high.cwiseMax(mesh.vertices[mesh.triangles[t][k]]);
-      const Key a = key(low), b = key(high);
+        triangle.low = triangle.low.cwiseMin(mesh.vertices[tri[k]]),
+        triangle.high = triangle.high.cwiseMax(mesh.vertices[tri[k]]);
+      const Key a = key(triangle.low), b = key(triangle.high);
       for (int x = a[0]; x <= b[0]; ++x)
         for (int y = a[1]; y <= b[1]; ++y)
-          for (int z = a[2]; z <= b[2]; ++z) grid[{x, y, z}].emplace_back(m, static_cast<int>(t));
+          for (int z = a[2]; z <= b[2]; ++z) {
+            Cell& cell = grid[{x, y, z}];
+            cell.low = cell.low.cwiseMin(triangle.low);
+            cell.high = cell.high.cwiseMax(triangle.high);
+            cell.triangles.push_back(static_cast<int>(triangles.size()));
+          }
+      triangles.push_back(triangle);
     }
   }
   double nearest = std::numeric_limits<double>::infinity();
@@ -59,12 +88,13 @@ double NearestObject(const Scene& scene, const std::vector<int>& clutter) {
         for (int dz = -1; dz <= 1; ++dz) {
           const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
           if (it == grid.end()) continue;
-          for (const auto& [m, t] : it->second) {
-            const Mesh& mesh = scene.meshes[m];
-            const auto& tri = mesh.triangles[t];
-            nearest = std::min<double>(nearest, PointTriangleDistance<float>(
-                                                    p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
-                                                    mesh.vertices[tri[2]]));
+          const Cell& cell = it->second;
+          if (BoxDistance(p, cell.low, cell.high) > nearest + kSlack) continue;
+          for (const int t : cell.triangles) {
+            const Triangle& triangle = triangles[t];
+            if (BoxDistance(p, triangle.low, triangle.high) > nearest + kSlack) continue;
+            nearest = std::min<double>(
+                nearest, PointTriangleDistance<float>(p, *triangle.a, *triangle.b, *triangle.c));
           }
         }
   }
