@@ -3,7 +3,11 @@
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_parallel_plane.h>
+#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
+
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +19,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/parallel.h"
+#include "cpc/plane_inliers.h"
 #include "cpc/reconstruct.h"
 #include "cpc/stages.h"
 
@@ -31,6 +36,26 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const std::vector<Eigen::Vector3f>& po
   }
   return cloud;
 }
+
+// A PCL plane model (plain, perpendicular or parallel to an axis) whose inlier count is
+// PlaneInlierCounter's (a third of a frame went to PCL's); the model's validity test (the axis
+// constraint) comes first, as in PCL.
+template <typename Model>
+class FastCountModel : public Model {
+ public:
+  explicit FastCountModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
+      : Model(cloud, false),
+        counter_(cloud->empty() ? nullptr : &(*cloud)[0].x, cloud->size(),
+                 sizeof(pcl::PointXYZ) / sizeof(float)) {}
+  std::size_t countWithinDistance(const Eigen::VectorXf& model_coefficients,
+                                  const double threshold) const override {
+    if (!this->isModelValid(model_coefficients)) return 0;
+    return counter_.Count(model_coefficients.data(), threshold);
+  }
+
+ private:
+  PlaneInlierCounter counter_;
+};
 
 std::vector<int> InliersOf(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector4d& plane,
                            double distance_m) {
@@ -61,30 +86,40 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
   }();
   (void)kQuiet;
 
-  pcl::SACSegmentation<pcl::PointXYZ> segmentation;  // deterministic: PCL seeds its RNG with a constant
-  segmentation.setOptimizeCoefficients(true);
-  segmentation.setMethodType(pcl::SAC_RANSAC);
-  segmentation.setDistanceThreshold(distance_m);
-  segmentation.setMaxIterations(options.ransac_iterations);
+  // pcl::SACSegmentation::segment's steps (RANSAC, then the refit on the inliers and their
+  // reselection), with the models above; PCL seeds the models' sampling with a constant.
+  pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model;
   if (family == PlaneFamily::kAny) {
-    segmentation.setModelType(pcl::SACMODEL_PLANE);
+    model.reset(new FastCountModel<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(samples));
+  } else if (family == PlaneFamily::kHorizontal) {
+    // PERPENDICULAR_PLANE: the plane is perpendicular to the axis (its normal ∥ up, a floor).
+    auto* perpendicular =
+        new FastCountModel<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(samples);
+    perpendicular->setAxis(up.normalized().cast<float>());
+    perpendicular->setEpsAngle(axis_tolerance_deg * kPi / 180.0);
+    model.reset(perpendicular);
   } else {
-    // PERPENDICULAR_PLANE: the plane is perpendicular to the axis (its normal ∥ up, a floor);
     // PARALLEL_PLANE: the plane contains the axis direction (its normal ⊥ up, a wall).
-    segmentation.setModelType(family == PlaneFamily::kHorizontal ? pcl::SACMODEL_PERPENDICULAR_PLANE
-                                                                 : pcl::SACMODEL_PARALLEL_PLANE);
-    segmentation.setAxis(up.normalized().cast<float>());
-    segmentation.setEpsAngle(axis_tolerance_deg * kPi / 180.0);
+    auto* parallel =
+        new FastCountModel<pcl::SampleConsensusModelParallelPlane<pcl::PointXYZ>>(samples);
+    parallel->setAxis(up.normalized().cast<float>());
+    parallel->setEpsAngle(axis_tolerance_deg * kPi / 180.0);
+    model.reset(parallel);
   }
-  segmentation.setInputCloud(samples);
-  pcl::PointIndices sample_inliers;
-  pcl::ModelCoefficients coefficients;
-  segmentation.segment(sample_inliers, coefficients);
-  if (sample_inliers.indices.size() < 3 || coefficients.values.size() != 4) return std::nullopt;
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, distance_m);
+  ransac.setProbability(0.99);  // SACSegmentation's default
+  ransac.setMaxIterations(options.ransac_iterations);
+  if (!ransac.computeModel(0)) return std::nullopt;
+  pcl::Indices sample_inliers;
+  ransac.getInliers(sample_inliers);
+  Eigen::VectorXf raw(4), refined(4);
+  ransac.getModelCoefficients(raw);
+  model->optimizeModelCoefficients(sample_inliers, raw, refined);
+  model->selectWithinDistance(refined, distance_m, sample_inliers);
+  if (sample_inliers.size() < 3 || refined.size() != 4) return std::nullopt;
 
   PlaneFit fit;
-  fit.coefficients = Eigen::Vector4d(coefficients.values[0], coefficients.values[1],
-                                     coefficients.values[2], coefficients.values[3]);
+  fit.coefficients = Eigen::Vector4d(refined[0], refined[1], refined[2], refined[3]);
   const double norm = fit.coefficients.head<3>().norm();
   if (!(norm > 0)) return std::nullopt;
   fit.coefficients /= norm;

@@ -10,7 +10,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/octree.h>
+#include <pcl/ModelCoefficients.h>
 #include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
 
@@ -172,6 +174,81 @@ TEST(EuclideanClusters, TheGridSearchGivesPclsClustersInPclsOrder) {
     ASSERT_GT(expected.size(), 8u);
     EXPECT_EQ(EuclideanClusters(points, options), expected) << "seed " << seed;
   }
+}
+
+// FitPlane as it was: pcl::SACSegmentation on the same spread samples, the coefficients
+// normalised, the inliers counted on every point.
+std::optional<PlaneFit> SacSegmentationFit(const Points& points, PlaneFamily family,
+                                           const Eigen::Vector3d& up, double tolerance_deg,
+                                           double distance_m, const ReconstructOptions& options) {
+  const size_t max_samples = static_cast<size_t>(options.ransac_max_samples);
+  const size_t stride = std::max<size_t>((points.size() + max_samples - 1) / max_samples, 1);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr samples(new pcl::PointCloud<pcl::PointXYZ>);
+  for (size_t i = 0; i < points.size(); i += stride)
+    samples->push_back(pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z()));
+  pcl::SACSegmentation<pcl::PointXYZ> segmentation;
+  segmentation.setOptimizeCoefficients(true);
+  segmentation.setMethodType(pcl::SAC_RANSAC);
+  segmentation.setDistanceThreshold(distance_m);
+  segmentation.setMaxIterations(options.ransac_iterations);
+  if (family == PlaneFamily::kAny) {
+    segmentation.setModelType(pcl::SACMODEL_PLANE);
+  } else {
+    segmentation.setModelType(family == PlaneFamily::kHorizontal ? pcl::SACMODEL_PERPENDICULAR_PLANE
+                                                                 : pcl::SACMODEL_PARALLEL_PLANE);
+    segmentation.setAxis(up.normalized().cast<float>());
+    segmentation.setEpsAngle(tolerance_deg * M_PI / 180.0);
+  }
+  segmentation.setInputCloud(samples);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  segmentation.segment(inliers, coefficients);
+  if (inliers.indices.size() < 3 || coefficients.values.size() != 4) return std::nullopt;
+  PlaneFit fit;
+  fit.coefficients = Eigen::Vector4d(coefficients.values[0], coefficients.values[1],
+                                     coefficients.values[2], coefficients.values[3]);
+  fit.coefficients /= fit.coefficients.head<3>().norm();
+  const Eigen::Vector3f normal = fit.coefficients.head<3>().cast<float>();
+  const float offset = static_cast<float>(fit.coefficients[3]);
+  for (size_t i = 0; i < points.size(); ++i)
+    if (std::abs(normal.dot(points[i]) + offset) <= static_cast<float>(distance_m))
+      fit.inliers.push_back(static_cast<int>(i));
+  return fit;
+}
+
+TEST(FitPlane, IsPclsSacSegmentationBitForBit) {
+  // FitPlane runs PCL's RANSAC with its own inlier count (the SSE2 form of PCL's arithmetic): the
+  // same planes and inliers, bit for bit, for every family, on noisy rooms of several sizes
+  // (point counts not multiples of 4, below and above ransac_max_samples) and thresholds that
+  // floats do not hold exactly.
+  int found = 0;
+  for (uint32_t seed = 1; seed <= 24; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> noise(0.0f, 0.004f + 0.002f * (seed % 4));
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    Points points;
+    const int floor = 800 + 977 * (seed % 7), wall = 300 + 411 * (seed % 5);
+    for (int i = 0; i < floor; ++i) points.emplace_back(4 * unit(rng) - 2, 4 * unit(rng) - 2, noise(rng));
+    for (int i = 0; i < wall; ++i) points.emplace_back(2 + noise(rng), 4 * unit(rng) - 2, 2.5f * unit(rng));
+    AddColumn(&points, 0.3f, -0.2f, 0.2f, 0.0f, 1.7f, 500 + 13 * static_cast<int>(seed), &rng);
+    AddBox(&points, {-1.2f, 0.4f, 0.0f}, {-0.6f, 0.9f, 0.8f}, 700, &rng);
+    ReconstructOptions options;
+    options.ransac_iterations = 50 + 25 * static_cast<int>(seed % 6);
+    options.ransac_max_samples = seed % 2 ? 1000 : 100000;
+    const double distance_m = seed % 3 == 0 ? 0.03 : (seed % 3 == 1 ? 0.02 : 0.0123);
+    const Eigen::Vector3d up = Eigen::Vector3d(0.02 * (seed % 3), -0.01 * (seed % 2), 1).normalized();
+    for (const PlaneFamily family : {PlaneFamily::kAny, PlaneFamily::kHorizontal, PlaneFamily::kVertical}) {
+      const auto expected = SacSegmentationFit(points, family, up, 10.0, distance_m, options);
+      const auto fit = FitPlane(points, family, up, 10.0, distance_m, options);
+      ASSERT_EQ(fit.has_value(), expected.has_value()) << "seed " << seed;
+      if (!expected) continue;
+      ++found;
+      for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(fit->coefficients[k], expected->coefficients[k]) << "seed " << seed << " k " << k;
+      EXPECT_EQ(fit->inliers, expected->inliers) << "seed " << seed;
+    }
+  }
+  EXPECT_GE(found, 60);  // of 72 searches: the test compares planes, not two failures
 }
 
 TEST(RemovePlanes, FloorAndWallsGoFurnitureStays) {
