@@ -164,10 +164,22 @@ ship_models() {
     fi
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
+  # Single-threaded xz (its multi-threaded blocks are other bytes), the four side by side with JOBS > 1.
+  pids=()
   for entry in "${models[@]}"; do
     read -r model views kernel <<<"$entry"
     stem=$staging/${model//\//_}
-    xz -9 --threads=1 --stdout "$stem.svm" >"$stem.svm.xz"
+    if [[ $JOBS -gt 1 ]]; then
+      xz -9 --threads=1 --stdout "$stem.svm" >"$stem.svm.xz" &
+      pids+=($!)
+    else
+      xz -9 --threads=1 --stdout "$stem.svm" >"$stem.svm.xz"
+    fi
+  done
+  [[ ${#pids[@]} -eq 0 ]] || wait_all "models: xz" "${pids[@]}"
+  for entry in "${models[@]}"; do
+    read -r model views kernel <<<"$entry"
+    stem=$staging/${model//\//_}
     size=$(stat -c %s "$stem.svm.xz")
     if [[ $size -ge $((8 * 1024 * 1024)) ]]; then
       log "models: $model.svm.xz is $size bytes (the limit is 8 MB): not shipped"
