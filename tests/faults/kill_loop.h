@@ -56,11 +56,15 @@ inline std::map<std::string, std::string> FinalFiles(const std::string& dir,
 /// \brief How many outputs are under final names in `dir` (FinalFiles' names, without reading).
 inline size_t CountFinalFiles(const std::string& dir, const std::string& input_prefix) {
   size_t count = 0;
-  std::error_code error;  // a folder may be renamed or removed while it is listed
+  // A file or folder may be renamed or removed while it is listed (the job runs): nothing here
+  // asks the file system about an entry again (std::filesystem::relative would, and throws when
+  // the entry has gone).
+  std::error_code error;
   for (auto it = std::filesystem::recursive_directory_iterator(dir, error);
        !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
-    const std::string name = std::filesystem::relative(it->path(), dir).string();
-    if (!it->is_regular_file() || name.find(".tmp.") != std::string::npos ||
+    const std::string name = it->path().lexically_relative(dir).string();
+    std::error_code gone;
+    if (!it->is_regular_file(gone) || name.find(".tmp.") != std::string::npos ||
         name.rfind("log", 0) == 0 || (!input_prefix.empty() && name.rfind(input_prefix, 0) == 0))
       continue;
     ++count;
