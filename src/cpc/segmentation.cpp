@@ -1,5 +1,4 @@
 // Plane removal (RANSAC), Euclidean clustering and the planarity test, with PCL.
-#include <pcl/ModelCoefficients.h>
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -7,7 +6,6 @@
 #include <pcl/sample_consensus/sac_model_parallel_plane.h>
 #include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
-
 
 #include <algorithm>
 #include <cmath>
@@ -57,6 +55,18 @@ class FastCountModel : public Model {
   PlaneInlierCounter counter_;
 };
 
+// A FastCountModel of an axis-constrained family: its plane's normal within `tolerance_deg` of
+// `up` (perpendicular) or of ⊥ `up` (parallel), as SACSegmentation sets it up.
+template <typename Model>
+pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr AxisModel(
+    const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& samples, const Eigen::Vector3d& up,
+    double tolerance_deg) {
+  auto* model = new FastCountModel<Model>(samples);
+  model->setAxis(up.normalized().cast<float>());
+  model->setEpsAngle(tolerance_deg * kPi / 180.0);
+  return pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr(model);
+}
+
 std::vector<int> InliersOf(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector4d& plane,
                            double distance_m) {
   const Eigen::Vector3f normal = plane.head<3>().cast<float>();
@@ -93,18 +103,12 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
     model.reset(new FastCountModel<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(samples));
   } else if (family == PlaneFamily::kHorizontal) {
     // PERPENDICULAR_PLANE: the plane is perpendicular to the axis (its normal ∥ up, a floor).
-    auto* perpendicular =
-        new FastCountModel<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(samples);
-    perpendicular->setAxis(up.normalized().cast<float>());
-    perpendicular->setEpsAngle(axis_tolerance_deg * kPi / 180.0);
-    model.reset(perpendicular);
+    model = AxisModel<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(
+        samples, up, axis_tolerance_deg);
   } else {
     // PARALLEL_PLANE: the plane contains the axis direction (its normal ⊥ up, a wall).
-    auto* parallel =
-        new FastCountModel<pcl::SampleConsensusModelParallelPlane<pcl::PointXYZ>>(samples);
-    parallel->setAxis(up.normalized().cast<float>());
-    parallel->setEpsAngle(axis_tolerance_deg * kPi / 180.0);
-    model.reset(parallel);
+    model = AxisModel<pcl::SampleConsensusModelParallelPlane<pcl::PointXYZ>>(samples, up,
+                                                                             axis_tolerance_deg);
   }
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, distance_m);
   ransac.setProbability(0.99);  // SACSegmentation's default
@@ -116,7 +120,7 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
   ransac.getModelCoefficients(raw);
   model->optimizeModelCoefficients(sample_inliers, raw, refined);
   model->selectWithinDistance(refined, distance_m, sample_inliers);
-  if (sample_inliers.size() < 3 || refined.size() != 4) return std::nullopt;
+  if (sample_inliers.size() < 3) return std::nullopt;
 
   PlaneFit fit;
   fit.coefficients = Eigen::Vector4d(refined[0], refined[1], refined[2], refined[3]);
