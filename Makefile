@@ -2,16 +2,17 @@
 #   make            build (Release) into build/
 #   make deps       install the Debian packages (scripts/install_deps.sh; idempotent)
 #   make test       deps -> build -> ctest (all labels); SANITIZE=address,undefined for a sanitizer build
-#   make reproduce  the main job: every paper table/figure into results/ (JOBS=N runs shards in parallel)
+#   make reproduce  the main job: every paper table/figure into results/ (JOBS=N steps at a time; default:
+#                   the cores)
 #   make bench      build and run the Google Benchmark programs (bench/)
 #   make clean      remove the build folders
 SHELL := /bin/bash
 SANITIZE ?=
-JOBS ?= 1
 BUILD ?= $(if $(SANITIZE),build-sanitize,build)
 CMAKE_FLAGS ?=
 CTEST_FLAGS ?=
 NPROC := $(shell nproc 2>/dev/null || echo 2)
+JOBS ?= $(NPROC)
 
 .PHONY: all build deps test reproduce bench clean
 

@@ -1,12 +1,25 @@
 #!/usr/bin/env bash
 # The main job (`make reproduce`): from nothing to results/. Each stage is skipped when its output is
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
-#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--models-only]
+#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--models-only] [--dry-run]
 # --models-only: only the shipped detectors (models/), from the train candidates already in WORK.
-# JOBS > 1 runs the shards of each batch stage in parallel on this machine (reconstruct into
-# candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`), waiting for every shard and stopping
-# when one failed. simulate instead runs as one process on max(JOBS, cores) threads (in shards only
-# to resume a folder an earlier version left sharded).
+# --dry-run: print the step graph (the makefile the run would use) and stop.
+#
+# The work is a graph of steps, run by `make -j JOBS` (GNU make only schedules: every step is this
+# script again with --step NAME):
+#   dataset-D     simulate, calibrate and reconstruct dataset D (train test_hard test_easy scenes crowd)
+#   models        the shipped detectors, from train's candidates
+#   experiment-E  `cylhon experiment E` into results/E, once the datasets it reads exist
+#   sweep-S       the study configs/sweeps/S.ini into results/sweeps/S (no dataset of the above)
+#   readme        results/README.md, last
+# Most steps are one libsvm training after another on one core, so JOBS = 2 keeps both cores of a
+# 2-core machine busy with two steps. Every step writes what it would write alone (the caches are
+# shared, and an entry is renamed into place whole), so the results do not depend on JOBS or on the
+# order the steps ran in. Each line a step prints is prefixed with its name; the wall and CPU time of
+# every step are summed up at the end (and kept in WORK/reproduce-times.txt).
+# Within a dataset step, JOBS > 1 runs reconstruct's shards in parallel
+# (candidates/<dataset>.shard<k>of<N>.h5, then `cylhon merge`); simulate runs as one process on
+# max(JOBS, cores) threads (in shards only to resume a folder an earlier version left sharded).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=build
@@ -14,6 +27,8 @@ JOBS=1
 WORK=${CYLHON_WORK:-cache/work}
 MODELS=models
 MODELS_ONLY=0
+STEP=
+DRY_RUN=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) BUILD=$2; shift 2 ;;
@@ -21,6 +36,8 @@ while [[ $# -gt 0 ]]; do
     --work) WORK=$2; shift 2 ;;
     --models) MODELS=$2; shift 2 ;;
     --models-only) MODELS_ONLY=1; shift ;;
+    --step) STEP=$2; shift 2 ;;
+    --dry-run) DRY_RUN=1; shift ;;
     *) echo "reproduce.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -63,16 +80,9 @@ simulate_sharded() {
   rm -f "$recording.incomplete"
 }
 
-log "cylhon $("$CYLHON" --version)"
-scripts/fetch_assets.sh
-mkdir -p "$WORK/recordings" "$WORK/candidates"
-
-for stage in simulate calibrate reconstruct describe train evaluate experiment; do
-  if ! stage_built "$stage"; then log "stage '$stage' is not built yet: stopping here"; exit 0; fi
-done
-
-for dataset in "${DATASETS[@]}"; do
-  [[ $MODELS_ONLY -eq 0 ]] || break
+# ---- one dataset (the step dataset-D): simulate, calibrate, reconstruct ----
+step_dataset() {
+  local dataset=$1 recording candidates shards pids k
   recording=$WORK/recordings/$dataset
   if [[ -f $recording.incomplete ]]; then
     log "simulate $dataset (resuming its $((JOBS > 1 ? JOBS : 2)) shards)"
@@ -113,12 +123,12 @@ for dataset in "${DATASETS[@]}"; do
       mv "$candidates.merging.h5" "$candidates"
     fi
   fi
-done
+}
 
 # ---- the shipped detectors (issue 17): models/{,first_pass/}{cpc,spc}.svm.xz + .descriptors + PROVENANCE ----
-# Trained on train's candidates right here, before the experiments: they need nothing the
+# Trained on train's candidates as soon as they exist, beside the experiments: they need nothing the
 # experiments make (C and gamma are fixed in configs/models.ini), and a failed or interrupted
-# experiment run then still leaves them. cpc: the complete point clouds (for recordings of several
+# experiment run then still leaves them (the detection experiment reads them). cpc: the complete point clouds (for recordings of several
 # Kinects); spc: the single Kinect views, the Kinects pooled (for one Kinect). Skipped when
 # MODELS/PROVENANCE records the same inputs (the train candidates' bytes, configs/models.ini, this
 # cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/shipped_models, moved into
@@ -213,21 +223,99 @@ ship_models() {
   mv "$staging/PROVENANCE" "$MODELS/PROVENANCE"
   log "models: $MODELS/{cpc,spc}.svm.xz and $MODELS/first_pass/{cpc,spc}.svm.xz written"
 }
-ship_models
-# ---- end of the shipped detectors ----
-if [[ $MODELS_ONLY -eq 1 ]]; then log "done: $MODELS (--models-only)"; exit 0; fi
-
-log "experiments"
-"$CYLHON" experiment all --threads "$NPROC" --config configs/experiments/all.ini --set "experiment.work_dir=$WORK" \
-  --out results
-# ---- the robustness studies (issue 16): every configs/sweeps/*.ini into results/sweeps/<name> ----
-# Their nodes are cached in cache/sweeps (the sweeps' work_dir): recordings shared by studies are
+# ---- the steps that run experiments, studies and the results' index ----
+step_experiment() {
+  "$CYLHON" experiment "$1" --threads "$NPROC" --config configs/experiments/all.ini \
+    --set "experiment.work_dir=$WORK" --out "results/$1"
+}
+# A study's nodes are cached in cache/sweeps (the sweeps' work_dir): recordings shared by studies are
 # simulated once, and a rerun computes only what changed.
-for sweep in configs/sweeps/*.ini; do
-  name=$(basename "$sweep" .ini)
-  log "sweep $name"
-  "$CYLHON" sweep --threads "$NPROC" --config "$sweep" --out "results/sweeps/$name"
+step_sweep() {
+  "$CYLHON" sweep --threads "$NPROC" --config "configs/sweeps/$1.ini" --out "results/sweeps/$1"
+}
+step_readme() { /usr/bin/python3 scripts/results_readme.py results; }
+
+run_step() {
+  case "$1" in
+    dataset-*) step_dataset "${1#dataset-}" ;;
+    models) ship_models ;;
+    experiment-*) step_experiment "${1#experiment-}" ;;
+    sweep-*) step_sweep "${1#sweep-}" ;;
+    readme) step_readme ;;
+    *) echo "reproduce.sh: unknown step '$1'" >&2; return 2 ;;
+  esac
+}
+
+# --step NAME: one step (what the schedule below runs), timed into WORK/reproduce-times.txt.
+if [[ -n $STEP ]]; then
+  TIMEFORMAT="%R %U %S"
+  started=$(date +%s)
+  { time run_step "$STEP" 2>&3; } 3>&2 2>"$WORK/times.$STEP"
+  read -r wall user sys <"$WORK/times.$STEP"
+  rm -f "$WORK/times.$STEP"
+  echo "$STEP $started $wall $user $sys" >>"$WORK/reproduce-times.txt"
+  log "done in ${wall%.*} s (CPU ${user%.*} s user, ${sys%.*} s system)"
+  exit 0
+fi
+
+# The graph. A step's prerequisites are what it reads. The paper experiments after table1 also wait
+# for it (order only): it makes the C and γ grid search they all reuse, which two of them started
+# together would each compute. The studies run one after the other: they share recordings.
+PAPER_DATA="dataset-train dataset-test_hard dataset-test_easy"
+SWEEPS=()
+for sweep in configs/sweeps/*.ini; do SWEEPS+=("sweep-$(basename "$sweep" .ini)"); done
+EXPERIMENTS=(experiment-table1 experiment-fig11 experiment-orientation experiment-fig10
+  experiment-fig9 experiment-table2 experiment-detection)
+schedule() {
+  local step previous=
+  echo "SHELL := /bin/bash"
+  echo ".SHELLFLAGS := -o pipefail -ec"
+  echo ".PHONY: all readme models ${DATASETS[*]/#/dataset-} ${EXPERIMENTS[*]} ${SWEEPS[*]}"
+  if [[ $MODELS_ONLY -eq 1 ]]; then
+    echo "all: models"
+  else
+    echo "all: readme"
+    echo "readme: models ${EXPERIMENTS[*]} ${SWEEPS[*]}"
+    echo "models: dataset-train"
+    echo "experiment-table1: $PAPER_DATA"
+    for step in experiment-fig11 experiment-orientation experiment-fig10 experiment-fig9; do
+      echo "$step: $PAPER_DATA | experiment-table1"
+    done
+    echo "experiment-table2: $PAPER_DATA dataset-scenes | experiment-table1"
+    echo "experiment-detection: dataset-crowd dataset-scenes models"
+    for step in "${SWEEPS[@]}"; do
+      echo "$step:${previous:+ $previous}"
+      previous=$step
+    done
+  fi
+  for step in readme models ${DATASETS[*]/#/dataset-} "${EXPERIMENTS[@]}" "${SWEEPS[@]}"; do
+    [[ $MODELS_ONLY -eq 0 || $step == models ]] || continue
+    printf '%s:\n\t@%q --build %q --jobs %q --work %q --models %q --step %s 2>&1 | sed -u "s/^/[%s] /"\n' \
+      "$step" "$0" "$BUILD" "$JOBS" "$WORK" "$MODELS" "$step" "$step"
+  done
+}
+if [[ $DRY_RUN -eq 1 ]]; then schedule; exit 0; fi
+
+log "cylhon $("$CYLHON" --version)"
+scripts/fetch_assets.sh
+mkdir -p "$WORK/recordings" "$WORK/candidates"
+for stage in simulate calibrate reconstruct describe train evaluate experiment; do
+  if ! stage_built "$stage"; then log "stage '$stage' is not built yet: stopping here"; exit 0; fi
 done
-log "results/README.md"
-/usr/bin/python3 scripts/results_readme.py results
+
+rm -f "$WORK/reproduce-times.txt"
+log "$((${#DATASETS[@]} + ${#EXPERIMENTS[@]} + ${#SWEEPS[@]} + 2)) steps, $JOBS at a time (make -j $JOBS)"
+schedule >"$WORK/reproduce.mk"
+status=0
+started=$(date +%s)
+make --no-print-directory -f "$WORK/reproduce.mk" -j "$JOBS" all || status=$?
+# Where the time went: every step that ran, longest first, and the CPU time they took together.
+if [[ -f $WORK/reproduce-times.txt ]]; then
+  log "$(($(date +%s) - started)) s wall for the steps; each step's wall and CPU seconds, longest first:"
+  sort -k3,3gr "$WORK/reproduce-times.txt" | awk '
+    { printf "  %-24s %7.0f s wall %7.0f s CPU\n", $1, $3, $4 + $5; cpu += $4 + $5 }
+    END { printf "  %-24s %7s        %7.0f s CPU\n", "all steps", "", cpu }'
+fi
+if [[ $status -ne 0 ]]; then log "a step failed (its lines above say which): stopping"; exit "$status"; fi
+if [[ $MODELS_ONLY -eq 1 ]]; then log "done: $MODELS (--models-only)"; exit 0; fi
 log "done: results/ (see results/README.md)"
