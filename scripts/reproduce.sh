@@ -248,6 +248,7 @@ run_step() {
 
 # --step NAME: one step (what the schedule below runs), timed into WORK/reproduce-times.txt.
 if [[ -n $STEP ]]; then
+  mkdir -p "$WORK"
   TIMEFORMAT="%R %U %S"
   started=$(date +%s)
   { time run_step "$STEP" 2>&3; } 3>&2 2>"$WORK/times.$STEP"
