@@ -21,17 +21,25 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The config text a stage sees: [run] seed and the sections of this stage and every earlier one.
-std::string StageConfigText(const Config& config, int stage) {
+// The config text a stage sees: [run] seed and the sections of this stage and every earlier one;
+// without [descriptor] for a baseline's nodes (ESF and VFH read none of it, so a descriptor axis
+// leaves them cached).
+std::string StageConfigText(const Config& config, int stage, bool baseline) {
   std::vector<std::pair<std::string, std::string>> omit;
   for (const auto& [section, keys] : config.sections()) {
     const int owner = StageOfSection(section);
     for (const auto& [key, value] : keys) {
-      if (owner < 0 || owner > stage || (section == "run" && key != "seed"))
+      if (owner < 0 || owner > stage || (section == "run" && key != "seed") ||
+          (baseline && section == "descriptor"))
         omit.emplace_back(section, key);
     }
   }
   return config.ToText(omit);
+}
+
+// "esf" / "vfh" for what those methods describe (describe --baseline), else "".
+std::string BaselineOf(const std::string& views) {
+  return views == "esf" || views == "vfh" ? views : "";
 }
 
 int StageIndex(const std::string& name) {
@@ -44,13 +52,17 @@ int StageIndex(const std::string& name) {
 
 // A node of `stage` named `name` whose output depends on `config`'s sections up to the stage and on
 // the parents' records.
+// `baseline` (esf, vfh) is named in the record of a baseline's describe, train and evaluate nodes;
+// "" for the cylindrical descriptor's.
 Node MakeNode(const SweepPlan& plan, const std::string& stage, const std::string& name,
-              const Config& config, const std::vector<const Node*>& parents) {
+              const Config& config, const std::vector<const Node*>& parents,
+              const std::string& baseline = "") {
   Node node;
   node.stage = stage;
-  node.config_text = StageConfigText(config, StageIndex(stage));
+  node.config_text = StageConfigText(config, StageIndex(stage), !baseline.empty());
   node.record = "stage = " + stage + "\ncode = cylhon " + Version() + " commit " + GitCommit() +
-                "\n[options]\n" + node.config_text + "[parents]\n";
+                (baseline.empty() ? "" : "\nbaseline = " + baseline) + "\n[options]\n" +
+                node.config_text + "[parents]\n";
   for (const Node* parent : parents) node.record += parent->stage + " = " + parent->dir + "\n";
   // The parents' directories are named by their own hashes: the record covers the whole chain.
   node.dir = plan.options.work_dir + "/" + stage + "/" + name + "-" + Hex64(StableHash(node.record));
@@ -70,7 +82,7 @@ std::string Node::Output() const {
 
 std::vector<std::string> ViewsNeeded(const SweepPlan& plan) {
   std::vector<std::string> views;
-  for (const char* kind : {"cpc", "single"}) {
+  for (const char* kind : {"cpc", "single", "esf", "vfh"}) {
     for (const std::string& method : plan.methods) {
       if (ViewsOfMethod(method) == kind) {
         views.push_back(kind);
@@ -83,8 +95,11 @@ std::vector<std::string> ViewsNeeded(const SweepPlan& plan) {
 
 std::vector<Node> PointNodes(const SweepPlan& plan, size_t point) {
   std::vector<Node> nodes;
-  nodes.reserve(plan.datasets.size() * 7 + 2);  // 5 per dataset, 2 trainings, 2 per test set:
-                                               // no reallocation, parents are references
+  // Per dataset 3 + one describe per kind of views, one training and one evaluation per test set
+  // for each: reserved, so no reallocation (parents are references).
+  const size_t kinds = ViewsNeeded(plan).size();
+  const size_t reserved = plan.datasets.size() * (3 + kinds) + kinds * plan.datasets.size();
+  nodes.reserve(reserved);
   std::vector<std::vector<size_t>> described(plan.datasets.size());  // per dataset, per views
   std::vector<Config> configs;
   for (size_t d = 0; d < plan.datasets.size(); ++d) {
@@ -103,11 +118,13 @@ std::vector<Node> PointNodes(const SweepPlan& plan, size_t point) {
     const size_t reconstructed = nodes.size() - 1;
     for (const std::string& views : ViewsNeeded(plan)) {
       Config with_views = config;
-      with_views.Set("descriptor.views=" + views);
+      if (BaselineOf(views).empty()) with_views.Set("descriptor.views=" + views);
       nodes.push_back(MakeNode(plan, "describe", dataset.name + "-" + views, with_views,
-                               {&nodes[reconstructed]}));
+                               {&nodes[reconstructed]}, BaselineOf(views)));
       nodes.back().args = {"describe", "--candidates", nodes[reconstructed].Output(), "--out",
                            nodes.back().Output()};
+      if (!BaselineOf(views).empty())
+        nodes.back().args.insert(nodes.back().args.end(), {"--baseline", views});
       described[d].push_back(nodes.size() - 1);
     }
   }
@@ -116,7 +133,7 @@ std::vector<Node> PointNodes(const SweepPlan& plan, size_t point) {
   for (size_t v = 0; v < views.size(); ++v) {
     const Node& descriptors = nodes[described[0][v]];
     nodes.push_back(MakeNode(plan, "train", plan.datasets[0].name + "-" + views[v], configs[0],
-                             {&descriptors}));
+                             {&descriptors}, BaselineOf(views[v])));
     nodes.back().args = {"train", "--descriptors", descriptors.Output(), "--out", nodes.back().Output()};
     trained.push_back(nodes.size() - 1);
   }
@@ -125,11 +142,12 @@ std::vector<Node> PointNodes(const SweepPlan& plan, size_t point) {
       const Node& model = nodes[trained[v]];
       const Node& descriptors = nodes[described[d][v]];
       nodes.push_back(MakeNode(plan, "evaluate", plan.datasets[d].name + "-" + views[v], configs[d],
-                               {&model, &descriptors}));
+                               {&model, &descriptors}, BaselineOf(views[v])));
       nodes.back().args = {"evaluate", "--model", model.Output(), "--descriptors",
                            descriptors.Output(), "--out", nodes.back().Output()};
     }
   }
+  CYLHON_CHECK(nodes.size() <= reserved);
   return nodes;
 }
 

@@ -31,7 +31,9 @@ const OptionsBinding<SweepOptions>& SweepOptionsBinding() {
                 "set for every point)")
         .Text("methods", &O::methods,
               "comma list of cpc (model on complete point clouds), spc (on single Kinect views), "
-              "max-spc (the best of a cluster's views under the spc model)")
+              "max-spc (the best of a cluster's views under the spc model), esf and vfh (PCL's "
+              "global descriptors of the complete point clouds, Table 2's baselines, with the same "
+              "[svm] and [eval])")
         .Text("work_dir", &O::work_dir,
               "the node cache: <work_dir>/<stage>/<dataset>-<hash> (shared by every sweep)")
         .Text("title", &O::title, "heading of table.md and plot.png (empty: the config's name)")
@@ -71,12 +73,16 @@ int StageOfSection(const std::string& section) {
   return -1;
 }
 
-std::string ViewsOfMethod(const std::string& method) { return method == "cpc" ? "cpc" : "single"; }
+std::string ViewsOfMethod(const std::string& method) {
+  if (method == "spc" || method == "max-spc") return "single";
+  return method;  // cpc, esf, vfh
+}
 
 std::string MethodLabel(const std::string& method) {
   if (method == "cpc") return "CPC";
   if (method == "spc") return "SPC";
-  return "Max-SPC";
+  if (method == "max-spc") return "Max-SPC";
+  return method == "esf" ? "ESF" : "VFH";
 }
 
 }  // namespace sweep_detail
@@ -129,7 +135,7 @@ SweepAxis ParseAxis(const std::string& text, const std::string& where, const Sch
                 "train, evaluate)");
   }
   if (axis.Key() == "descriptor.views") {
-    throw Error(prefix + "descriptor.views is chosen by [sweep] methods (cpc, spc, max-spc)");
+    throw Error(prefix + "descriptor.views is chosen by [sweep] methods (cpc, spc, max-spc, esf, vfh)");
   }
   if (axis.values.empty()) throw Error(prefix + "no values");
   for (const std::string& value : axis.values) {
@@ -261,9 +267,10 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
   plan.points = Points(plan.axes, plan.group, where_of("axis"));
 
   for (const std::string& method : SplitCommaList(plan.options.methods)) {
-    if (method != "cpc" && method != "spc" && method != "max-spc") {
+    if (method != "cpc" && method != "spc" && method != "max-spc" && method != "esf" &&
+        method != "vfh") {
       throw Error(where_of("methods") + ": [sweep] methods: '" + method +
-                  "' is not one of cpc, spc, max-spc");
+                  "' is not one of cpc, spc, max-spc, esf, vfh");
     }
     if (std::find(plan.methods.begin(), plan.methods.end(), method) == plan.methods.end())
       plan.methods.push_back(method);

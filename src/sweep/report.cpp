@@ -51,7 +51,8 @@ std::vector<CandidateScore> MethodScores(const std::string& method,
                                          const std::vector<CandidateScore>& scores) {
   std::vector<CandidateScore> chosen;
   for (const CandidateScore& score : scores) {
-    if ((method == "cpc") == (score.view < 0)) chosen.push_back(score);
+    // cpc, esf, vfh: the complete point clouds' rows; spc, max-spc: the single views'.
+    if ((ViewsOfMethod(method) != "single") == (score.view < 0)) chosen.push_back(score);
   }
   return method == "max-spc" ? MaxOverViews(chosen) : chosen;
 }

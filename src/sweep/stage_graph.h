@@ -18,9 +18,10 @@ const std::vector<GraphStage>& GraphStages();
 /// \brief The index in GraphStages() of the stage that reads `section` first, or -1 (none reads it).
 int StageOfSection(const std::string& section);
 
-/// \brief "cpc" (complete point clouds) or "single" (each Kinect's view): what a method describes.
+/// \brief What a method describes: "cpc" (complete point clouds), "single" (each Kinect's view),
+/// "esf" or "vfh" (PCL's global descriptor of the complete point clouds).
 std::string ViewsOfMethod(const std::string& method);
-/// \brief "CPC", "SPC", "Max-SPC".
+/// \brief "CPC", "SPC", "Max-SPC", "ESF", "VFH".
 std::string MethodLabel(const std::string& method);
 
 struct Node {
@@ -35,7 +36,7 @@ struct Node {
 /// \brief The nodes of one point in dependency order. The evaluate nodes come last, one per
 /// (views, test dataset), in the order of ViewsNeeded(plan) then plan.datasets.
 std::vector<Node> PointNodes(const SweepPlan& plan, size_t point);
-/// \brief The views the plan's methods describe, "cpc" before "single".
+/// \brief What the plan's methods describe, in the order cpc, single, esf, vfh.
 std::vector<std::string> ViewsNeeded(const SweepPlan& plan);
 /// \brief The evaluate node of (views, test dataset) among PointNodes' result.
 const Node& EvaluateNode(const SweepPlan& plan, const std::vector<Node>& nodes,

@@ -40,7 +40,7 @@ struct SweepOptions {
   std::vector<std::string> train_set;  // "section.key=value" applied to the training dataset only
   std::vector<std::string> test_set;   // "section.key=value" applied to every test dataset
   SimulatorAxesOn simulator_axes_on = SimulatorAxesOn::kAll;  // test: train once, test at each point
-  std::string methods = "cpc";         // comma list of cpc, spc, max-spc
+  std::string methods = "cpc";         // comma list of cpc, spc, max-spc, esf, vfh
   std::string work_dir = "cache/sweeps";  // the node cache (shared by every sweep)
   std::string title;                   // table.md's heading ("" = the config file's name)
   bool plot = true;                    // plot.png with scripts/plot_sweep.py (matplotlib)
@@ -72,7 +72,7 @@ struct SweepPlan {
   std::vector<int> group;  // per axis: axes of one group move together (zip), groups form a grid
   std::vector<std::vector<std::string>> points;  // per point, one value per axis
   std::vector<SweepDataset> datasets;             // the training dataset first
-  std::vector<std::string> methods;               // "cpc", "spc", "max-spc"
+  std::vector<std::string> methods;               // "cpc", "spc", "max-spc", "esf", "vfh"
   Config base;        // the sweep config's other sections (defaults of every point)
   std::string source;  // the sweep config's file name(s), for table.md and run.ini
   std::string config_text;  // the effective config as text, for run.ini

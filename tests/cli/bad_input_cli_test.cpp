@@ -225,6 +225,24 @@ TEST_F(BadInputCli, DescribeRefusesBadCandidatesAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// describe --baseline: an unknown baseline, a shard and [scan_negatives] are refused in one line
+// (exit 2, a usage error), nothing written.
+TEST_F(BadInputCli, DescribeRefusesAnUnknownBaselineAndWhatOnlyTheCylinderHas) {
+  const fs::path out = File("baseline_descriptors.h5");
+  const std::string describe =
+      "describe --candidates " + candidates_.string() + " --out " + out.string() + " --baseline ";
+  for (const auto& [arguments, expected] : std::vector<std::pair<std::string, std::string>>{
+           {describe + "sift", "--baseline 'sift' is not one of esf, vfh"},
+           {describe + "esf --shard 1/2", "--baseline does not shard"},
+           {describe + "vfh --set scan_negatives.per_human=2", "[scan_negatives] per_human"}}) {
+    std::string err;
+    EXPECT_EQ(RunStderr(arguments, &err), 2) << arguments << "\n" << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one line expected:\n" << err;
+    EXPECT_NE(err.find(expected), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(BadInputCli, ConfigWithUnknownWrongTypeOrOutOfRangeKeysIsRefused) {
   const fs::path out = File("descriptors_from_bad_config.h5");
   const std::string describe = "describe --candidates " + candidates_.string() + " --out " + out.string();

@@ -122,6 +122,50 @@ TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
   EXPECT_EQ(Bytes(dir_.File("sharded") + "/metrics.csv"), metrics);
 }
 
+// [sweep] methods esf and vfh (issue 16's "the baselines that apply"): PCL's global descriptors of
+// the same candidates, trained and evaluated with the same [svm] and [eval], one row each per point.
+// They read no [descriptor] key, so a descriptor axis describes and trains them once.
+TEST_F(Sweep, BaselineMethodsRunPclsGlobalDescriptorsOnTheSameCandidates) {
+  const std::string config =
+      WriteSweep("baselines.ini", "axis = descriptor.radius_m: 0.4, 0.5\n", "work", "cpc, esf, vfh");
+  const std::string out = dir_.File("out");
+  const auto runs = StageRuns(Cylhon("sweep --config " + config + " --out " + out));
+  // Per dataset: the cylinder at 2 radii, ESF and VFH once; trained on sweep_train, each model
+  // evaluated on sweep_test.
+  EXPECT_EQ(runs, (std::map<std::string, int>{{"simulate", 2}, {"calibrate", 2}, {"reconstruct", 2},
+                                               {"describe", 8}, {"train", 4}, {"evaluate", 4}}));
+  const std::string metrics = Bytes(out + "/metrics.csv");
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 2 * 3) << metrics;
+  // A baseline's metrics at the two radii are the same numbers (the same nodes): precision .. fn,
+  // the columns between the setting (one axis: no comma inside its quotes) and the point.
+  for (const char* method : {"ESF", "VFH"}) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream lines(metrics);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind(std::string(method) + ",", 0) != 0) continue;
+      std::vector<std::string> fields;
+      std::istringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+      ASSERT_GE(fields.size(), 19u) << line;
+      rows.emplace_back(fields.begin() + 3, fields.begin() + 19);
+    }
+    ASSERT_EQ(rows.size(), 2u) << method << "\n" << metrics;
+    EXPECT_EQ(rows[0], rows[1]) << method;
+  }
+  // The describe nodes of ESF wrote 640-dimensional rows (describe --baseline esf's summary).
+  int esf_nodes = 0;
+  for (const auto& entry : fs::directory_iterator(dir_.File("work") + "/describe")) {
+    if (!entry.is_directory() || entry.path().filename().string().find("-esf-") == std::string::npos)
+      continue;
+    ++esf_nodes;
+    EXPECT_NE(Bytes((entry.path() / "stage.log").string()).find("ESF rows of dimension 640"),
+              std::string::npos);
+  }
+  EXPECT_EQ(esf_nodes, 2);
+  const std::string table = Bytes(out + "/table.md");
+  EXPECT_NE(table.find("ESF"), std::string::npos) << table;
+}
+
 // The Slurm sweep submitter on a one-node cluster (skipped, with the reason, where Slurm cannot run):
 // a 2-task array and the afterok final run give a single run's metrics.csv.
 TEST_F(Sweep, SlurmArrayAndFinalJobEqualASingleRun) {

@@ -40,11 +40,12 @@ class Sweep : public ::testing::Test {
     assets_ = std::filesystem::exists(DefaultAssetCache()) ? "false" : "true";
   }
   // A sweep config: `axes` lines under [sweep], nodes in `work`.
-  std::string WriteSweep(const std::string& name, const std::string& axes, const std::string& work) {
+  std::string WriteSweep(const std::string& name, const std::string& axes, const std::string& work,
+                         const std::string& methods = "cpc") {
     const std::string path = dir_.File(name);
     std::ofstream(path) << "[sweep]\n" << axes << "train = " << dir_.File("sweep_train.ini")
                         << "\ntest = " << dir_.File("sweep_test.ini")
-                        << "\nsimulator_axes_on = test\nmethods = cpc\ntitle = A sweep's title, quoted\nwork_dir = "
+                        << "\nsimulator_axes_on = test\nmethods = " << methods << "\ntitle = A sweep's title, quoted\nwork_dir = "
                         << dir_.File(work) << "\n[dataset]\ngenerated_assets = " << assets_
                         << "\n[svm]\ngrid_search = false\n[eval]\nbootstrap_replicates = 20\n";
     return path;
