@@ -122,6 +122,9 @@ cylhon_stage(io)
 target_link_libraries(cylhon_io PUBLIC cylhon_core PRIVATE cylhon_deps_hdf5 cylhon_deps_pcl
                       PkgConfig::OPENNI2 PkgConfig::LZMA ${OpenCV_LIBS})
 target_include_directories(cylhon_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# io/oni_player_hold.cpp defines usleep for OpenNI2's file driver (dlopen()ed, so it binds to an
+# executable's symbol only when the executable exports it): every executable that links io does.
+target_link_options(cylhon_io INTERFACE "LINKER:--export-dynamic-symbol=usleep")
 
 # The body model needs only core (and JSON + PNG readers for the MakeHuman files).
 cylhon_stage(body)

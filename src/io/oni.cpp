@@ -10,7 +10,6 @@
 #include <fstream>
 #include <chrono>
 #include <mutex>
-#include <thread>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,7 +17,9 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "io/oni_container.h"
+#include "io/oni_player_hold.h"
 
 namespace cylhon {
 namespace {
@@ -92,6 +93,15 @@ std::vector<uint8_t> EncodeJpeg(const std::string& path, const OniStreamInfo& in
     throw Error(path + ": JPEG encoding of a colour frame failed");
   }
   return jpeg;
+}
+
+// Said once per process: the recording closes as before the hold existed (a rare crash remains).
+void WarnPlayerNotHeldOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    spdlog::warn("OpenNI2's file player did not reach its sleep within 2 s: its streams are "
+                 "closed without holding it (io/oni_player_hold.h)");
+  });
 }
 
 std::mutex& OpenNiMutex() {
@@ -249,12 +259,15 @@ std::vector<OniFrame> ReadOni(const std::string& path, OniStreamInfo* info) {
     ~Closer() {
       depth.stop();
       color.stop();
-      // Debian's libOniFile player thread walks its stream list without a lock (PlayerDevice::
-      // MainLoop); once every stream is stopped it only does so between 10 ms sleeps. Destroying a
-      // stream while it walks the list crashes (seen 1 run in 5), so let it reach its sleep first.
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-      depth.destroy();
-      color.destroy();
+      {
+        // Debian's libOniFile player thread walks its stream list without a lock between its
+        // 10 ms sleeps once every stream is stopped: it is held at its next sleep while the
+        // streams go (io/oni_player_hold.h).
+        OniPlayerHold hold;
+        if (!hold.WaitHeld(std::chrono::seconds(2))) WarnPlayerNotHeldOnce();
+        depth.destroy();
+        color.destroy();
+      }
       device.close();
     }
   } streams{device, {}, {}};

@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "io/oni_container.h"
+#include "io/oni_player_hold.h"
 #include "support/temp_dir.h"
 
 namespace cylhon {
@@ -142,6 +143,33 @@ TEST(OniRead, ReadsOpenNI2RecorderFileIdenticalToRawFrames) {
                            raw.begin() + i * 640 * 480))
         << "frame " << i;
   }
+}
+
+// ReadOni closes each recording's streams while OpenNI2's file player thread is held at its sleep
+// (io/oni_player_hold.h): once per file, which also shows that the driver calls this executable's
+// usleep (the link exports it). The reads run while busy threads oversubscribe the cores, the load
+// under which closing crashed inside libOniFile before.
+TEST(OniRead, ClosesEveryRecordingWhileThePlayerThreadIsHeld) {
+  const std::vector<OniFrame> written = MakeFrames(160, 120, 3, true, 5);
+  OniStreamInfo info;
+  info.width = 160;
+  info.height = 120;
+  const std::string path = TempDir() + "/held.oni";
+  WriteOni(path, info, written);
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> busy;
+  for (unsigned i = 0; i < 2 * std::max(1u, std::thread::hardware_concurrency()); ++i) {
+    busy.emplace_back([&stop] {
+      volatile uint64_t spin = 0;
+      while (!stop.load()) spin = spin + 1;
+    });
+  }
+  const int before = OniPlayerThreadsHeld();
+  constexpr int kReads = 12;
+  for (int i = 0; i < kReads; ++i) EXPECT_EQ(ReadOni(path).size(), 3u);
+  stop.store(true);
+  for (std::thread& thread : busy) thread.join();
+  EXPECT_EQ(OniPlayerThreadsHeld() - before, kReads);
 }
 
 class OniRoundTrip : public ::testing::TestWithParam<DepthCodec> {};
