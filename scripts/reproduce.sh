@@ -261,14 +261,15 @@ fi
 
 # The graph. A step's prerequisites are what it reads. The paper experiments after table1 also wait
 # for it (order only): it makes the C and γ grid search they all reuse, which two of them started
-# together would each compute. The studies run one after the other: they share recordings.
+# together would each compute. The studies need none of it and run side by side: a node two of them
+# share is computed by the first to lock it and found done by the other (sweep/sweep.h).
 PAPER_DATA="dataset-train dataset-test_hard dataset-test_easy"
 SWEEPS=()
 for sweep in configs/sweeps/*.ini; do SWEEPS+=("sweep-$(basename "$sweep" .ini)"); done
 EXPERIMENTS=(experiment-table1 experiment-fig11 experiment-orientation experiment-fig10
   experiment-fig9 experiment-table2 experiment-detection)
 schedule() {
-  local step previous=
+  local step
   echo "SHELL := /bin/bash"
   echo ".SHELLFLAGS := -o pipefail -ec"
   echo ".PHONY: all readme models ${DATASETS[*]/#/dataset-} ${EXPERIMENTS[*]} ${SWEEPS[*]}"
@@ -284,10 +285,6 @@ schedule() {
     done
     echo "experiment-table2: $PAPER_DATA dataset-scenes | experiment-table1"
     echo "experiment-detection: dataset-crowd dataset-scenes models"
-    for step in "${SWEEPS[@]}"; do
-      echo "$step:${previous:+ $previous}"
-      previous=$step
-    done
   fi
   for step in readme models ${DATASETS[*]/#/dataset-} "${EXPERIMENTS[@]}" "${SWEEPS[@]}"; do
     [[ $MODELS_ONLY -eq 0 || $step == models ]] || continue
