@@ -200,7 +200,9 @@ ship_models() {
     echo "# What produced the detectors in this folder (scripts/reproduce.sh; models/README.md)."
     echo "inputs = $key"
     echo "cylhon = $version"
-    echo "source = $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo ' (uncommitted changes)')"
+    # results/ and models/ are this run's own outputs (other steps write them meanwhile), not source.
+    echo "source = $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD -- . \
+      ':(exclude)results' ':(exclude)models' 2>/dev/null || echo ' (uncommitted changes)')"
     echo "dataset = train (configs/datasets/train.ini): $candidates, sha256 $(sha256sum "$candidates" | cut -d' ' -f1)"
     echo "options = configs/models.ini, sha256 $(sha256sum configs/models.ini | cut -d' ' -f1);" \
       "[descriptor] and the rest: configs/default.ini's defaults"
