@@ -175,9 +175,19 @@ struct SvmModel::Impl {
       }
       x_squared[r] = squared;
     }
-    dots.noalias() = rbf_sv.leftCols(used) * x;  // l × count
-    const double gamma = model->param.gamma;
     const int l = static_cast<int>(rbf_sv.rows());
+    // dots = rbf_sv · x (l × count), in depth chunks of kRbfDepthChunk values added in order. One
+    // Eigen product splits its depth into panels sized from the CPU's L1 cache as CPUID reports it
+    // and adds the panels' sums in turn, so its bits would depend on the machine (half the scores
+    // of a 2560-value model changed between two cache sizes). A chunk no deeper than any panel
+    // Eigen picks (>= 248 doubles for an L1 of 16 KB or more) is one panel on every machine.
+    constexpr int kRbfDepthChunk = 128;
+    dots.setZero(l, count);
+    for (int first = 0; first < used; first += kRbfDepthChunk) {
+      const int depth = std::min(kRbfDepthChunk, used - first);
+      dots.noalias() += rbf_sv.middleCols(first, depth) * x.middleRows(first, depth);
+    }
+    const double gamma = model->param.gamma;
     for (int r = 0; r < count; ++r) {
       const double* dot = dots.col(r).data();
       double sum = 0.0;

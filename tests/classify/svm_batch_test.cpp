@@ -12,7 +12,10 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "classify/svm_model.h"
 #include "core/rng.h"
@@ -103,6 +106,46 @@ void ExpectScoresAsLibsvm(const SvmModel& model, const std::vector<float>& rows,
         worst->probability =
             std::max(worst->probability, std::abs(probability - reference_probability[r]));
       }
+    }
+  }
+}
+
+// The batch scores are the same bits whatever cache sizes Eigen believes the CPU has (it sizes its
+// product's panels from them; RbfFirstLabelDecisions chunks the depth so that does not matter), as
+// on machines whose CPUID reports other caches. 640 values: five depth chunks.
+TEST(SvmModel, BatchScoresDoNotDependOnTheCpuCacheSizes) {
+  constexpr int kBlocks = 80, kFaces = 8, kDimension = kBlocks * kFaces;
+  const DescriptorSet train = TrainingSet(9, 240, kBlocks, kFaces);
+  std::vector<size_t> all(train.rows());
+  for (size_t r = 0; r < all.size(); ++r) all[r] = r;
+  SvmTrainParams params;
+  params.gamma = 0.5;
+  params.c = 4.0;
+  params.probability = false;
+  const SvmModel model = SvmModel::Train(train, all, params, 3);
+  ASSERT_GT(model.support_vectors(), 20);
+  Rng rng(23);
+  std::vector<float> rows;
+  constexpr int kRows = 100;
+  for (int r = 0; r < kRows; ++r) {
+    const std::vector<float> row = DescriptorLikeRow(rng, kBlocks, kFaces, r % 2 == 0);
+    rows.insert(rows.end(), row.begin(), row.end());
+  }
+  const std::ptrdiff_t l1 = Eigen::l1CacheSize(), l2 = Eigen::l2CacheSize(),
+                       l3 = Eigen::l3CacheSize();
+  std::vector<std::vector<double>> scores;
+  for (const auto& [c1, c2, c3] : std::vector<std::tuple<std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t>>{
+           {16 * 1024, 256 * 1024, 4 << 20}, {32 * 1024, 512 * 1024, 256 << 20},
+           {48 * 1024, 2 << 20, 32 << 20}, {64 * 1024, 1 << 20, 16 << 20}}) {
+    Eigen::setCpuCacheSizes(c1, c2, c3);
+    scores.emplace_back(kRows);
+    model.DecisionValues(rows.data(), kRows, kDimension, scores.back().data());
+  }
+  Eigen::setCpuCacheSizes(l1, l2, l3);
+  for (size_t i = 1; i < scores.size(); ++i) {
+    for (int r = 0; r < kRows; ++r) {
+      EXPECT_EQ(std::memcmp(&scores[i][r], &scores[0][r], sizeof(double)), 0)
+          << "cache sizes " << i << ", row " << r << ": " << scores[i][r] << " vs " << scores[0][r];
     }
   }
 }
