@@ -61,6 +61,14 @@ wait_all() {
   if [[ ${#failed[@]} -gt 0 ]]; then log "$name: shard(s) ${failed[*]} failed"; return 1; fi
 }
 
+# run_job OUT CMD...: CMD with its stdout into OUT; in the background with JOBS > 1 (its pid added
+# to the caller's `pids`, for wait_all), else to its end now.
+run_job() {
+  local out=$1
+  shift
+  if [[ $JOBS -gt 1 ]]; then "$@" >"$out" & pids+=($!); else "$@" >"$out"; fi
+}
+
 # simulate_sharded DATASET RECORDING: --shard k/N for k = 1..N into one folder, N = JOBS in parallel
 # (or 2 one after the other when resuming with JOBS = 1). RECORDING.incomplete marks the folder
 # unfinished until every shard succeeded; sessions already written are skipped by simulate itself.
@@ -166,12 +174,7 @@ ship_models() {
     log "models: train $model ($kernel, descriptor.views = $views)"
     local command=("$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views"
       --set "svm.kernel=$kernel" --descriptors "$staging/$views.descriptors.h5" --out "$stem.svm")
-    if [[ $JOBS -gt 1 ]]; then
-      "${command[@]}" >"$stem.train.txt" &
-      pids+=($!)
-    else
-      "${command[@]}" >"$stem.train.txt"
-    fi
+    run_job "$stem.train.txt" "${command[@]}"
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
   # Single-threaded xz (its multi-threaded blocks are other bytes), the four side by side with JOBS > 1.
@@ -179,12 +182,7 @@ ship_models() {
   for entry in "${models[@]}"; do
     read -r model views kernel <<<"$entry"
     stem=$staging/${model//\//_}
-    if [[ $JOBS -gt 1 ]]; then
-      xz -9 --threads=1 --stdout "$stem.svm" >"$stem.svm.xz" &
-      pids+=($!)
-    else
-      xz -9 --threads=1 --stdout "$stem.svm" >"$stem.svm.xz"
-    fi
+    run_job "$stem.svm.xz" xz -9 --threads=1 --stdout "$stem.svm"
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: xz" "${pids[@]}"
   for entry in "${models[@]}"; do

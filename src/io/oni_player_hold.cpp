@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <cerrno>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
@@ -16,17 +15,17 @@ namespace {
 struct HoldState {
   std::mutex mutex;
   std::condition_variable changed;
-  bool holding = false;  // an OniPlayerHold lives
-  int waiting = 0;       // libOniFile threads waiting in usleep for it to end
-  int held_total = 0;    // OniPlayerThreadsHeld()
+  // An OniPlayerHold lives. Changed under `mutex` (the waits' predicates read it), atomic so that
+  // every usleep can test it without the lock.
+  std::atomic<bool> holding{false};
+  int waiting = 0;     // libOniFile threads waiting in usleep for it to end
+  int held_total = 0;  // OniPlayerThreadsHeld()
 };
 
 HoldState& State() {
   static HoldState* state = new HoldState;  // never destroyed: usleep may run during exit
   return *state;
 }
-
-std::atomic<bool> holding_fast{false};  // State().holding, read without the lock on every usleep
 
 // True when `address` (a return address) lies in OpenNI2's file driver.
 bool InOniFileDriver(const void* address) {
@@ -47,7 +46,6 @@ OniPlayerHold::OniPlayerHold() {
   HoldState& state = State();
   std::lock_guard<std::mutex> lock(state.mutex);
   state.holding = true;
-  holding_fast.store(true);
 }
 
 OniPlayerHold::~OniPlayerHold() {
@@ -55,7 +53,6 @@ OniPlayerHold::~OniPlayerHold() {
   {
     std::lock_guard<std::mutex> lock(state.mutex);
     state.holding = false;
-    holding_fast.store(false);
   }
   state.changed.notify_all();
 }
@@ -77,7 +74,7 @@ int OniPlayerThreadsHeld() {
 // libc's usleep, except that a call from libOniFile waits while an OniPlayerHold lives (see the
 // header). The executable exports it, so the driver's reference binds here.
 extern "C" int usleep(useconds_t microseconds) {
-  if (cylhon::holding_fast.load() && cylhon::InOniFileDriver(__builtin_return_address(0))) {
+  if (cylhon::State().holding && cylhon::InOniFileDriver(__builtin_return_address(0))) {
     cylhon::HoldState& state = cylhon::State();
     std::unique_lock<std::mutex> lock(state.mutex);
     if (state.holding) {

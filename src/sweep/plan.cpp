@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/error.h"
 #include "core/text.h"
 #include "sweep/stage_graph.h"
 
@@ -73,16 +74,45 @@ int StageOfSection(const std::string& section) {
   return -1;
 }
 
+namespace {
+
+// The [sweep] methods: name, what it describes (ViewsOfMethod), label in the results.
+struct MethodInfo {
+  const char* name;
+  const char* views;
+  const char* label;
+};
+constexpr MethodInfo kMethods[] = {{"cpc", "cpc", "CPC"},
+                                   {"spc", "single", "SPC"},
+                                   {"max-spc", "single", "Max-SPC"},
+                                   {"esf", "esf", "ESF"},
+                                   {"vfh", "vfh", "VFH"}};
+
+const MethodInfo* FindMethod(const std::string& method) {
+  for (const MethodInfo& info : kMethods)
+    if (method == info.name) return &info;
+  return nullptr;
+}
+
+// "cpc, spc, max-spc, esf, vfh".
+std::string MethodNames() {
+  std::string names;
+  for (const MethodInfo& info : kMethods) names += (names.empty() ? "" : ", ") + std::string(info.name);
+  return names;
+}
+
+}  // namespace
+
 std::string ViewsOfMethod(const std::string& method) {
-  if (method == "spc" || method == "max-spc") return "single";
-  return method;  // cpc, esf, vfh
+  const MethodInfo* info = FindMethod(method);
+  CYLHON_CHECK(info != nullptr);
+  return info->views;
 }
 
 std::string MethodLabel(const std::string& method) {
-  if (method == "cpc") return "CPC";
-  if (method == "spc") return "SPC";
-  if (method == "max-spc") return "Max-SPC";
-  return method == "esf" ? "ESF" : "VFH";
+  const MethodInfo* info = FindMethod(method);
+  CYLHON_CHECK(info != nullptr);
+  return info->label;
 }
 
 }  // namespace sweep_detail
@@ -135,7 +165,8 @@ SweepAxis ParseAxis(const std::string& text, const std::string& where, const Sch
                 "train, evaluate)");
   }
   if (axis.Key() == "descriptor.views") {
-    throw Error(prefix + "descriptor.views is chosen by [sweep] methods (cpc, spc, max-spc, esf, vfh)");
+    throw Error(prefix + "descriptor.views is chosen by [sweep] methods (" +
+                sweep_detail::MethodNames() + ")");
   }
   if (axis.values.empty()) throw Error(prefix + "no values");
   for (const std::string& value : axis.values) {
@@ -267,10 +298,9 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
   plan.points = Points(plan.axes, plan.group, where_of("axis"));
 
   for (const std::string& method : SplitCommaList(plan.options.methods)) {
-    if (method != "cpc" && method != "spc" && method != "max-spc" && method != "esf" &&
-        method != "vfh") {
-      throw Error(where_of("methods") + ": [sweep] methods: '" + method +
-                  "' is not one of cpc, spc, max-spc, esf, vfh");
+    if (sweep_detail::FindMethod(method) == nullptr) {
+      throw Error(where_of("methods") + ": [sweep] methods: '" + method + "' is not one of " +
+                  sweep_detail::MethodNames());
     }
     if (std::find(plan.methods.begin(), plan.methods.end(), method) == plan.methods.end())
       plan.methods.push_back(method);

@@ -70,6 +70,17 @@ DescriptorSet TrainingSet(uint64_t seed, int rows, int blocks, int faces) {
   return set;
 }
 
+// An RBF model (C 4, γ 0.5) trained on every row of `train`.
+SvmModel TrainedOnEveryRow(const DescriptorSet& train, bool probability) {
+  std::vector<size_t> all(train.rows());
+  for (size_t r = 0; r < all.size(); ++r) all[r] = r;
+  SvmTrainParams params;
+  params.gamma = 0.5;
+  params.c = 4.0;
+  params.probability = probability;
+  return SvmModel::Train(train, all, params, 3);
+}
+
 struct Worst {
   double decision = 0, probability = 0;
 };
@@ -115,14 +126,8 @@ void ExpectScoresAsLibsvm(const SvmModel& model, const std::vector<float>& rows,
 // on machines whose CPUID reports other caches. 640 values: five depth chunks.
 TEST(SvmModel, BatchScoresDoNotDependOnTheCpuCacheSizes) {
   constexpr int kBlocks = 80, kFaces = 8, kDimension = kBlocks * kFaces;
-  const DescriptorSet train = TrainingSet(9, 240, kBlocks, kFaces);
-  std::vector<size_t> all(train.rows());
-  for (size_t r = 0; r < all.size(); ++r) all[r] = r;
-  SvmTrainParams params;
-  params.gamma = 0.5;
-  params.c = 4.0;
-  params.probability = false;
-  const SvmModel model = SvmModel::Train(train, all, params, 3);
+  const SvmModel model =
+      TrainedOnEveryRow(TrainingSet(9, 240, kBlocks, kFaces), /*probability=*/false);
   ASSERT_GT(model.support_vectors(), 20);
   Rng rng(23);
   std::vector<float> rows;
@@ -152,13 +157,8 @@ TEST(SvmModel, BatchScoresDoNotDependOnTheCpuCacheSizes) {
 
 TEST(SvmModel, AnRbfModelScoresAsLibsvmWithOneMatrixProduct) {
   constexpr int kBlocks = 40, kFaces = 8, kDimension = kBlocks * kFaces;
-  const DescriptorSet train = TrainingSet(5, 300, kBlocks, kFaces);
-  std::vector<size_t> all(train.rows());
-  for (size_t r = 0; r < all.size(); ++r) all[r] = r;
-  SvmTrainParams params;
-  params.gamma = 0.5;
-  params.c = 4.0;
-  const SvmModel trained = SvmModel::Train(train, all, params, 3);
+  const SvmModel trained =
+      TrainedOnEveryRow(TrainingSet(5, 300, kBlocks, kFaces), /*probability=*/true);
   ASSERT_GT(trained.support_vectors(), 20);
   const std::string folder =
       (std::filesystem::temp_directory_path() / ("svm_batch_" + std::to_string(::getpid())))
