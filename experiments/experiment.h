@@ -9,6 +9,7 @@
 
 #include "core/config.h"
 #include "core/run_options.h"
+#include "sweep/sweep.h"
 
 namespace cylhon {
 
@@ -48,6 +49,10 @@ struct ExperimentContext {
   std::string config_text;  // for run.ini
   RunOptions run;
   Shard shard;  // sweep points this process computes (1/1: all)
+  // Fig. 9 and Fig. 10 are sweeps of the engine (src/sweep): the schema its plan is checked
+  // against, and how it runs a stage (`cylhon <stage>`, this executable).
+  const Schema* schema = nullptr;
+  StageRunner run_stage;
 };
 
 struct ExperimentEntry {

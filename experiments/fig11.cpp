@@ -2,25 +2,21 @@
 // trained on CPC clouds. SPC: each Kinect's part of a candidate alone, model trained on single-view
 // clouds (the Kinects pooled). Max-SPC: per candidate, the best of its Kinects' SPC scores. The
 // paper's ordering CPC > Max-SPC > SPC is tested pair by pair on the same people and objects
-// (verdicts.csv).
+// (verdicts.csv). A sweep of the engine without an axis: its methods cpc, spc and max-spc on the
+// recorded candidates (experiments/on_engine.h).
 #include "core/log.h"
 #include "experiments/breakdowns.h"
+#include "experiments/on_engine.h"
 #include "experiments/verdicts.h"
 
 namespace cylhon {
 
 void RunFig11(const ExperimentContext& context) {
   const ExperimentSetup setup = ExperimentSetup::From(context);
-  const auto& binding = DescriptorOptionsBinding();
   GridChoice grid;
   const SvmOptions svm = DefaultHyperParameters(setup, &grid);
-
-  DescriptorOptions options = setup.descriptor;
-  options.views = DescribeViews::kAll;
-  const DescriptorSet train_all = CachedDescriptors(setup, setup.experiment.train_dataset, options);
-  const DescriptorSet train_cpc = SelectViews(train_all, false);
-  const DescriptorSet train_spc = SelectViews(train_all, true);
-  const std::string key = binding.Format(options);
+  const SweepPlan plan = PlanOnEngine(context, setup, "", "cpc, spc, max-spc", svm);
+  if (!RunOnEngine(context, plan)) return;
   const std::vector<std::string> splits = SplitCommaList(setup.experiment.test_datasets);
 
   std::vector<MetricsRow> rows, breakdown_rows;
@@ -29,11 +25,8 @@ void RunFig11(const ExperimentContext& context) {
   std::vector<DifficultyLabels> labels;
   for (const std::string& split : splits) {
     labels.push_back(ReadDifficultyLabels(setup.experiment, split));
-    const DescriptorSet test_all = CachedDescriptors(setup, split, options);
-    const auto cpc =
-        TrainAndScore(setup, train_cpc, SelectViews(test_all, false), svm, "cpc|" + key);
-    const auto spc =
-        TrainAndScore(setup, train_spc, SelectViews(test_all, true), svm, "spc|" + key);
+    const auto cpc = EngineScores(plan, 0, "cpc", split);
+    const auto spc = EngineScores(plan, 0, "single", split);
     const auto max_spc = MaxOverViews(spc);
     for (const auto& [method, scores] :
          std::vector<std::pair<std::string, std::vector<CandidateScore>>>{

@@ -1,12 +1,16 @@
-// Fig. 9 (ROC per cylinder radius) and Fig. 10 (ROC per polyhedron): one model per value, trained
-// on the whole training set with the C, γ chosen once at the paper's configuration, scored on the
-// test sets. The paper's best value (the configured [descriptor] one, Table 1) is compared with
-// each other value on the same candidates (verdicts.csv), and its metrics are broken down by pose
-// and visibility.
+// Fig. 9 (ROC per cylinder radius) and Fig. 10 (ROC per polyhedron): sweeps of the engine
+// (src/sweep) over one [descriptor] key, on the recorded candidates of the train and test datasets
+// (adopted: describe, train and evaluate only) with the C, γ chosen once at the paper's
+// configuration: one model per value, trained on the whole training set, scored on the test sets.
+// The engine's nodes (<work_dir>/nodes) hold the descriptors, models and scores; this file reads
+// the scores back. The paper's best value (the configured [descriptor] one, Table 1) is compared
+// with each other value on the same candidates (verdicts.csv), and its metrics are broken down by
+// pose and visibility.
 #include <map>
 
 #include "core/log.h"
 #include "experiments/breakdowns.h"
+#include "experiments/on_engine.h"
 #include "experiments/verdicts.h"
 
 namespace cylhon {
@@ -25,24 +29,24 @@ void RunRocSweep(const ExperimentContext& context, const std::string& key,
   for (const std::string& split : splits)
     labels.push_back(ReadDifficultyLabels(setup.experiment, split));
 
+  // Each point's describe, train and evaluate nodes, computed (or found done) by the engine; a
+  // shard computes its points and writes nothing.
+  const SweepPlan plan = PlanOnEngine(context, setup, "descriptor." + key + ": " + values_text, "cpc", svm);
+  if (!RunOnEngine(context, plan)) return;
+
   std::vector<MetricsRow> rows, breakdown_rows;
   std::vector<LabelledRoc> curves;
   // value (as [descriptor] formats it) -> split -> scores; values in sweep order
   std::map<std::string, std::map<std::string, std::vector<CandidateScore>>> scores_of;
   std::vector<std::string> swept;
-  SweepShard sweep(context);
-  for (const std::string& value : SplitCommaList(values_text)) {
-    if (!sweep.Owns()) continue;
+  for (size_t point = 0; point < plan.points.size(); ++point) {
+    const std::string& value = plan.points[point][0];
     Config one = context.config;
     one.Set("descriptor." + key + "=" + value);
     const DescriptorOptions options = binding.Parse(one);
-    const DescriptorSet train =
-        SelectViews(CachedDescriptors(setup, setup.experiment.train_dataset, options), false);
     for (size_t s = 0; s < splits.size(); ++s) {
       const std::string& split = splits[s];
-      const DescriptorSet test = SelectViews(CachedDescriptors(setup, split, options), false);
-      const auto scores =
-          TrainAndScore(setup, train, test, svm, "train|" + binding.Format(options));
+      const auto scores = EngineScores(plan, point, "cpc", split);
       const std::string setting = key + "=" + value;
       rows.push_back(Summarise(setup, scores, "cylhon", split, setting));
       spdlog::info("{} {} {}: AUC {:.4f} F {:.3f}", context.name, split, setting, rows.back().auc,

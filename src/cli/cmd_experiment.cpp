@@ -14,6 +14,8 @@ int RunExperimentCommand(const CommandContext& context) {
   experiment.config_text = context.config_text;
   experiment.run = context.run;
   experiment.shard = context.shard;
+  experiment.schema = context.schema;
+  experiment.run_stage = RunThisProgram;
   RunExperiment(experiment.name, experiment);
   return 0;
 }

@@ -56,14 +56,7 @@ const Schema& FullSchema() {
 std::string InputsHash(const CommandContext& context, const std::vector<std::string>& input_files) {
   uint64_t hash = StableHash(context.config_text);
   hash = StableHash(std::string(Version()) + " " + GitCommit(), hash);
-  for (const auto& path : input_files) {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) throw Error(path + ": cannot open");
-    std::vector<char> buffer(1 << 20);
-    while (file.read(buffer.data(), buffer.size()) || file.gcount() > 0) {
-      hash = StableHash(std::string_view(buffer.data(), static_cast<size_t>(file.gcount())), hash);
-    }
-  }
+  for (const auto& path : input_files) hash = StableFileHash(path, hash);
   return Hex64(hash);
 }
 

@@ -53,6 +53,11 @@ std::string InputsHash(const CommandContext& context, const std::vector<std::str
 /// rerunning the stage would write the same bytes, so it is skipped (logged).
 bool OutputUpToDate(const CommandContext& context, const std::string& out_path, const std::string& hash);
 
+/// \brief Runs `cylhon <args>` (this executable) with its stdout and stderr into `log_path`, and
+/// waits; throws cylhon::Error naming the command line, the stage's last line and the log when it
+/// fails. The sweep engine's StageRunner.
+void RunThisProgram(const std::vector<std::string>& args, const std::string& log_path);
+
 /// \brief The required string argument `name`; throws UsageError naming it when absent.
 std::string RequiredArg(const CommandContext& context, const std::string& name);
 

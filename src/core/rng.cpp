@@ -1,5 +1,10 @@
 #include "core/rng.h"
 
+#include <fstream>
+#include <vector>
+
+#include "core/error.h"
+
 namespace cylhon {
 
 uint64_t StableHash(std::string_view text, uint64_t salt) {
@@ -13,6 +18,17 @@ uint64_t StableHash(std::string_view text, uint64_t salt) {
   hash = (hash ^ (hash >> 30)) * 0xBF58476D1CE4E5B9ULL;
   hash = (hash ^ (hash >> 27)) * 0x94D049BB133111EBULL;
   return hash ^ (hash >> 31);
+}
+
+uint64_t StableFileHash(const std::string& path, uint64_t salt) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error(path + ": cannot open");
+  uint64_t hash = salt;
+  std::vector<char> buffer(1 << 20);
+  while (file.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || file.gcount() > 0)
+    hash = StableHash(std::string_view(buffer.data(), static_cast<size_t>(file.gcount())), hash);
+  if (file.bad()) throw Error(path + ": read error");
+  return hash;
 }
 
 }  // namespace cylhon

@@ -3,6 +3,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -23,14 +24,17 @@ namespace fs = std::filesystem;
 
 // The config text a stage sees: [run] seed and the sections of this stage and every earlier one;
 // without [descriptor] for a baseline's nodes (ESF and VFH read none of it, so a descriptor axis
-// leaves them cached).
-std::string StageConfigText(const Config& config, int stage, bool baseline) {
+// leaves them cached); without the sections of simulate, calibrate and reconstruct for adopted
+// candidates (they were made already: those keys change nothing).
+std::string StageConfigText(const Config& config, int stage, bool baseline, bool adopted) {
+  const int describe = StageOfSection("descriptor");
   std::vector<std::pair<std::string, std::string>> omit;
   for (const auto& [section, keys] : config.sections()) {
     const int owner = StageOfSection(section);
     for (const auto& [key, value] : keys) {
       if (owner < 0 || owner > stage || (section == "run" && key != "seed") ||
-          (baseline && section == "descriptor"))
+          (baseline && section == "descriptor") ||
+          (adopted && owner < describe && section != "run"))
         omit.emplace_back(section, key);
     }
   }
@@ -59,7 +63,10 @@ Node MakeNode(const SweepPlan& plan, const std::string& stage, const std::string
               const std::string& baseline = "") {
   Node node;
   node.stage = stage;
-  node.config_text = StageConfigText(config, StageIndex(stage), !baseline.empty());
+  const bool adopted = std::any_of(parents.begin(), parents.end(),
+                                   [](const Node* parent) { return parent->adopted_chain; });
+  node.adopted_chain = adopted;
+  node.config_text = StageConfigText(config, StageIndex(stage), !baseline.empty(), adopted);
   node.record = "stage = " + stage + "\ncode = cylhon " + Version() + " commit " + GitCommit() +
                 (baseline.empty() ? "" : "\nbaseline = " + baseline) + "\n[options]\n" +
                 node.config_text + "[parents]\n";
@@ -69,9 +76,22 @@ Node MakeNode(const SweepPlan& plan, const std::string& stage, const std::string
   return node;
 }
 
+// The reconstruct node of recorded candidates: never run, its output the store itself, keyed on
+// the store's bytes.
+Node AdoptedNode(const SweepPlan& plan, const SweepDataset& dataset) {
+  Node node;
+  node.stage = "reconstruct";
+  node.adopted = dataset.candidates;
+  node.adopted_chain = true;
+  node.record = "stage = reconstruct\nadopted = recorded candidates, content hash " + dataset.content + "\n";
+  node.dir = plan.options.work_dir + "/reconstruct/" + dataset.name + "-" + Hex64(StableHash(node.record));
+  return node;
+}
+
 }  // namespace
 
 std::string Node::Output() const {
+  if (!adopted.empty()) return adopted;
   if (stage == "simulate") return dir + "/recording";
   if (stage == "calibrate") return dir + "/calibration.yml";
   if (stage == "reconstruct") return dir + "/candidates.h5";
@@ -106,15 +126,19 @@ std::vector<Node> PointNodes(const SweepPlan& plan, size_t point) {
     const SweepDataset& dataset = plan.datasets[d];
     configs.push_back(plan.PointConfig(point, dataset));
     const Config& config = configs.back();
-    nodes.push_back(MakeNode(plan, "simulate", dataset.name, config, {}));
-    nodes.back().args = {"simulate", "--out", nodes.back().Output()};
-    const Node& simulated = nodes.back();
-    nodes.push_back(MakeNode(plan, "calibrate", dataset.name, config, {&simulated}));
-    nodes.back().args = {"calibrate", "--recording", simulated.Output(), "--out", nodes.back().Output()};
-    const Node& calibrated = nodes.back();
-    nodes.push_back(MakeNode(plan, "reconstruct", dataset.name, config, {&calibrated, &simulated}));
-    nodes.back().args = {"reconstruct", "--recording", simulated.Output(), "--calibration",
-                         calibrated.Output(), "--out", nodes.back().Output()};
+    if (dataset.Adopted()) {
+      nodes.push_back(AdoptedNode(plan, dataset));
+    } else {
+      nodes.push_back(MakeNode(plan, "simulate", dataset.name, config, {}));
+      nodes.back().args = {"simulate", "--out", nodes.back().Output()};
+      const Node& simulated = nodes.back();
+      nodes.push_back(MakeNode(plan, "calibrate", dataset.name, config, {&simulated}));
+      nodes.back().args = {"calibrate", "--recording", simulated.Output(), "--out", nodes.back().Output()};
+      const Node& calibrated = nodes.back();
+      nodes.push_back(MakeNode(plan, "reconstruct", dataset.name, config, {&calibrated, &simulated}));
+      nodes.back().args = {"reconstruct", "--recording", simulated.Output(), "--calibration",
+                           calibrated.Output(), "--out", nodes.back().Output()};
+    }
     const size_t reconstructed = nodes.size() - 1;
     for (const std::string& views : ViewsNeeded(plan)) {
       Config with_views = config;
@@ -167,6 +191,7 @@ const Node& EvaluateNode(const SweepPlan& plan, const std::vector<Node>& nodes,
 }
 
 bool NodeDone(const Node& node) {
+  if (!node.adopted.empty()) return true;  // PlanSweep read it whole
   const std::string path = node.dir + "/node.ini";
   if (!fs::exists(path)) return false;
   try {
@@ -201,6 +226,7 @@ class NodeLock {
 // Runs the node unless its record says it is done; counts either way.
 void EnsureNode(const SweepPlan& plan, const Node& node, const StageRunner& run_stage,
                 SweepRuns* runs) {
+  if (!node.adopted.empty()) return;  // recorded candidates: nothing to run, nothing to count
   if (NodeDone(node)) {
     ++runs->cached[node.stage];
     return;
@@ -248,7 +274,7 @@ SweepRuns PendingNodes(const SweepPlan& plan) {
   std::set<std::string> seen;
   for (size_t point = 0; point < plan.points.size(); ++point) {
     for (const sweep_detail::Node& node : sweep_detail::PointNodes(plan, point)) {
-      if (!seen.insert(node.dir).second) continue;
+      if (!node.adopted.empty() || !seen.insert(node.dir).second) continue;
       ++(sweep_detail::NodeDone(node) ? pending.cached : pending.ran)[node.stage];
     }
   }

@@ -4,7 +4,9 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/rng.h"
 #include "core/text.h"
+#include "io/stores.h"
 #include "sweep/stage_graph.h"
 
 namespace cylhon {
@@ -22,8 +24,11 @@ const OptionsBinding<SweepOptions>& SweepOptionsBinding() {
         .Text("zipped", &O::zipped,
               "comma list of axes that take their i-th values together (the same number of "
               "values each); they form a grid with the other axes")
-        .Text("train", &O::train, "config of the training dataset (its file name is its name)")
-        .Text("test", &O::test, "comma list of the test datasets' configs")
+        .Text("train", &O::train,
+              "the training dataset: its config (simulated), or recorded candidates, a "
+              "candidates.h5 (described, trained and evaluated as they are); its file name is its "
+              "name")
+        .Text("test", &O::test, "comma list of the test datasets: configs or candidates.h5 files")
         .Lines("train_set", &O::train_set, "section.key=value for the training dataset only")
         .Lines("test_set", &O::test_set, "section.key=value for every test dataset")
         .Choice("simulator_axes_on", &O::simulator_axes_on,
@@ -253,18 +258,20 @@ std::string SweepPlan::PointLabel(size_t point) const {
   return label.empty() ? "base" : label;
 }
 
+bool SweepPlan::AxisApplies(size_t i, const SweepDataset& dataset) const {
+  if (!axes[i].Reaches(dataset.train)) return false;
+  const bool simulator = IsSimulatorSection(axes[i].section);
+  return !(simulator && axes[i].role.empty() && dataset.train &&
+           options.simulator_axes_on == SimulatorAxesOn::kTest);
+}
+
 Config SweepPlan::PointConfig(size_t point, const SweepDataset& dataset) const {
-  Config config = Config::Load(dataset.config_path);
+  Config config = dataset.Adopted() ? Config() : Config::Load(dataset.config_path);
   config.Merge(base);
   for (const std::string& assignment : dataset.train ? options.train_set : options.test_set)
     config.Set(assignment);
   for (size_t i = 0; i < axes.size(); ++i) {
-    if (!axes[i].Reaches(dataset.train)) continue;
-    const bool simulator = IsSimulatorSection(axes[i].section);
-    if (simulator && axes[i].role.empty() && dataset.train &&
-        options.simulator_axes_on == SimulatorAxesOn::kTest)
-      continue;
-    config.Set(axes[i].Key() + "=" + points[point][i]);
+    if (AxisApplies(i, dataset)) config.Set(axes[i].Key() + "=" + points[point][i]);
   }
   return config;
 }
@@ -309,12 +316,28 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
 
   std::set<std::string> dataset_names;
   auto add_dataset = [&](const std::string& path, bool train, const std::string& key) {
-    if (!fs::is_regular_file(path))
-      throw Error(where_of(key) + ": [sweep] " + key + ": " + path + ": cannot open config file");
+    const bool adopted = fs::path(path).extension() == ".h5";
+    if (!fs::is_regular_file(path)) {
+      throw Error(where_of(key) + ": [sweep] " + key + ": " + path + ": cannot open " +
+                  (adopted ? "candidates store" : "config file"));
+    }
     const std::string name = fs::path(path).stem().string();
     if (!dataset_names.insert(name).second)
       throw Error(where_of(key) + ": [sweep] " + key + ": two datasets are named '" + name + "'");
-    plan.datasets.push_back({name, path, train});
+    SweepDataset dataset;
+    dataset.name = name;
+    dataset.train = train;
+    if (adopted) {
+      // Keyed on the bytes, not the path or the time: the same store anywhere reuses its nodes,
+      // a store rewritten with other candidates does not.
+      const std::string problem = StoreIntegrityProblem(path, /*absent_ok=*/false);
+      if (!problem.empty()) throw Error(where_of(key) + ": [sweep] " + key + ": " + path + ": " + problem);
+      dataset.candidates = path;
+      dataset.content = Hex64(StableFileHash(path));
+    } else {
+      dataset.config_path = path;
+    }
+    plan.datasets.push_back(dataset);
   };
   add_dataset(plan.options.train, true, "train");
   for (const std::string& path : SplitCommaList(plan.options.test)) add_dataset(path, false, "test");
@@ -328,6 +351,28 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
         probe.Validate(schema);
       } catch (const Error& error) {
         throw Error(where_of(key) + ": [sweep] " + key + " '" + assignment + "': " + error.what());
+      }
+    }
+  }
+  // Recorded candidates cannot follow a key of the stages that made them.
+  const int describe_stage = StageOfSection("descriptor");
+  for (const SweepDataset& dataset : plan.datasets) {
+    if (!dataset.Adopted()) continue;
+    for (size_t i = 0; i < plan.axes.size(); ++i) {
+      const std::string& section = plan.axes[i].section;
+      if (plan.AxisApplies(i, dataset) && section != "run" && StageOfSection(section) < describe_stage) {
+        throw Error(where_of("axis") + ": [sweep] axis " + plan.axes[i].Name() + " changes [" +
+                    plan.axes[i].section + "], which the recorded candidates " + dataset.candidates +
+                    " cannot follow (they are described as they are: sweep keys of [descriptor], "
+                    "[scan_negatives], [svm] or [eval], or give the dataset's config)");
+      }
+    }
+    for (const std::string& assignment : dataset.train ? plan.options.train_set : plan.options.test_set) {
+      const std::string section = assignment.substr(0, assignment.find('.'));
+      if (StageOfSection(section) >= 0 && StageOfSection(section) < describe_stage && section != "run") {
+        const char* key = dataset.train ? "train_set" : "test_set";
+        throw Error(where_of(key) + ": [sweep] " + key + " '" + assignment + "' changes [" + section +
+                    "], which the recorded candidates " + dataset.candidates + " cannot follow");
       }
     }
   }

@@ -232,6 +232,7 @@ std::string CostCsv(const SweepPlan& plan) {
   for (size_t point = 0; point < plan.points.size(); ++point) {
     std::map<std::string, std::pair<int, double>> per_stage;
     for (const Node& node : PointNodes(plan, point)) {
+      if (!node.adopted.empty()) continue;  // recorded candidates: made elsewhere, not timed here
       double seconds = NAN;
       try {
         seconds = std::stod(ReadTextFile(node.dir + "/seconds.txt"));

@@ -30,7 +30,9 @@ struct Node {
   std::string record;       // node.ini: what the hash is of (stage, code, options, parents)
   std::string config_text;  // the stage's config.ini
   std::vector<std::string> args;  // `cylhon <args>`, config and threads added when run
-  std::string Output() const;     // the file or folder the stage writes
+  std::string adopted;            // recorded candidates standing for a reconstruct node: never run
+  bool adopted_chain = false;     // this node or an ancestor is adopted candidates
+  std::string Output() const;     // the file or folder the stage writes (or the adopted store)
 };
 
 /// \brief The nodes of one point in dependency order. The evaluate nodes come last, one per

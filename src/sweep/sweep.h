@@ -10,8 +10,11 @@
 //
 //   simulate -> calibrate -> reconstruct -> describe -> train (train dataset) -> evaluate (each test set)
 //
-// where every node is cached under <work_dir>/<stage>/<hash>: the hash of the node's own options, its
-// inputs' hashes and the code version. A point that changes a descriptor key reuses the recordings and
+// (on recorded candidates, a candidates.h5 given as a dataset, only describe -> train -> evaluate:
+// the store stands for its reconstruct node, keyed on its bytes; experiments/on_engine.h runs the
+// paper's Fig. 9, 10 and 11 so), where every node is cached under <work_dir>/<stage>/<hash>: the hash
+// of the node's own options, its inputs' hashes and the code version. A point that changes a
+// descriptor key reuses the recordings and
 // candidates; a simulator key re-simulates only the datasets it reaches. A node's record (node.ini) is
 // written after its output is complete, so a killed sweep resumes at the first unfinished node; racing
 // processes (a Slurm array) take a node's lock in turn and the second finds it done.
@@ -35,8 +38,8 @@ struct SweepOptions {
   std::vector<std::string> axis;  // "[train:|test:]section.key: v1, v2, ..." (repeatable)
   SweepCombine combine = SweepCombine::kGrid;
   std::string zipped;  // comma list of axes moving together inside the grid (e.g. error in ° and m)
-  std::string train = "configs/datasets/train.ini";      // the training dataset's config
-  std::string test = "configs/datasets/test_hard.ini";   // comma list of test dataset configs
+  std::string train = "configs/datasets/train.ini";      // the training dataset's config (or .h5)
+  std::string test = "configs/datasets/test_hard.ini";   // comma list of test dataset configs (or .h5)
   std::vector<std::string> train_set;  // "section.key=value" applied to the training dataset only
   std::vector<std::string> test_set;   // "section.key=value" applied to every test dataset
   SimulatorAxesOn simulator_axes_on = SimulatorAxesOn::kAll;  // test: train once, test at each point
@@ -59,11 +62,17 @@ struct SweepAxis {
   bool Reaches(bool train_dataset) const { return role.empty() || (role == "train") == train_dataset; }
 };
 
-/// \brief One dataset of a point: its name (the config file's stem) and whether it trains.
+/// \brief One dataset of a point: its name (the file's stem) and whether it trains. Either simulated
+/// from a dataset config, or recorded candidates adopted as they are (a candidates.h5 given as
+/// [sweep] train or test: a user's own recordings, or make reproduce's): then only describe, train
+/// and evaluate run on it, and an axis of an earlier stage reaching it is refused.
 struct SweepDataset {
   std::string name;
-  std::string config_path;
+  std::string config_path;  // the dataset config ("" for adopted candidates)
+  std::string candidates;   // the adopted candidates.h5 ("" for a simulated dataset)
+  std::string content;      // the adopted store's content hash (what its nodes are keyed on)
   bool train = false;
+  bool Adopted() const { return !candidates.empty(); }
 };
 
 struct SweepPlan {
@@ -84,6 +93,8 @@ struct SweepPlan {
   /// \brief The validated config of a dataset at a point: the dataset's file, the sweep's other
   /// sections, its role's train_set/test_set, then the point's axis values.
   Config PointConfig(size_t point, const SweepDataset& dataset) const;
+  /// \brief Whether axis `i` sets its key in `dataset`'s config (its role; simulator_axes_on).
+  bool AxisApplies(size_t i, const SweepDataset& dataset) const;
 };
 
 /// \brief Reads [sweep] and checks every axis (known section and key, each value accepted by its

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "core/rng.h"
+#include "experiments/pipeline.h"
 #include "io/stores.h"
 #include "support/temp_dir.h"
 
@@ -85,7 +86,23 @@ Candidate Box(Rng& rng, const std::string& subject, const std::string& sample) {
   return c;
 }
 
-CandidateSet MakeSet(uint64_t seed, int subjects, int per_subject, const std::string& prefix) {
+// Two "single Kinect views" of a candidate: every other point of it each (views 1 and 2).
+void AddViews(const Candidate cpc, CandidateSet* set) {  // a copy: set grows
+  for (int view = 1; view <= 2; ++view) {
+    Candidate part = cpc;
+    part.view = view;
+    part.points_in_world.clear();
+    part.normals_in_world.clear();
+    for (size_t i = static_cast<size_t>(view - 1); i < cpc.points_in_world.size(); i += 2) {
+      part.points_in_world.push_back(cpc.points_in_world[i]);
+      part.normals_in_world.push_back(cpc.normals_in_world[i]);
+    }
+    set->candidates.push_back(part);
+  }
+}
+
+CandidateSet MakeSet(uint64_t seed, int subjects, int per_subject, const std::string& prefix,
+                     bool views = false) {
   CandidateSet set;
   Rng rng(seed);
   std::uniform_real_distribution<double> angle(0, 360);
@@ -93,7 +110,9 @@ CandidateSet MakeSet(uint64_t seed, int subjects, int per_subject, const std::st
   for (int s = 0; s < subjects; ++s) {
     for (int k = 0; k < per_subject; ++k, ++frame) {
       set.candidates.push_back(Person(rng, angle(rng), prefix + "person" + std::to_string(s), "s/" + std::to_string(frame)));
+      if (views) AddViews(set.candidates.back(), &set);
       set.candidates.push_back(Box(rng, prefix + "box" + std::to_string(s), "s/" + std::to_string(frame) + "b"));
+      if (views) AddViews(set.candidates.back(), &set);
     }
   }
   return set;
@@ -204,7 +223,7 @@ TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
 }
 
 // --shard K/N splits the sweep points; the shards write no results, and the final run finds every
-// point's model in the caches (it trains nothing new) and writes the results.
+// point's model in the engine's nodes (it trains nothing new) and writes the results.
 TEST(Experiments, ShardedSweepFillsTheCachesForTheFinalRun) {
   testing::TempDir dir("experiments_shards");
   const std::string work = dir.File("work");
@@ -219,15 +238,104 @@ TEST(Experiments, ShardedSweepFillsTheCachesForTheFinalRun) {
     ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + options + " --shard " + shard + " --out " + dir.File("sharded"), &output), 0) << output;
   }
   EXPECT_FALSE(std::filesystem::exists(dir.File("sharded/metrics.csv")));
-  const auto models = [&] {
+  const auto models = [&] {  // the engine's train nodes (Fig. 9 is a sweep of descriptor.radius_m)
     int count = 0;
-    for (const auto& entry : std::filesystem::directory_iterator(work + "/models")) count += entry.path().extension() == ".svm";
+    for (const auto& entry : std::filesystem::directory_iterator(work + "/nodes/train"))
+      count += std::filesystem::exists(entry.path() / "model.svm") ? 1 : 0;
     return count;
   };
   EXPECT_EQ(models(), 3);  // one model per radius, computed by the two shards
   ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + options + " --out " + dir.File("final"), &output), 0) << output;
   EXPECT_EQ(models(), 3);  // the final run trained nothing new
   EXPECT_TRUE(std::filesystem::exists(dir.File("final/metrics.csv")));
+}
+
+// Fig. 9 and Fig. 11 run on the sweep engine (its describe, train and evaluate nodes as `cylhon`
+// stages); their scores (roc.csv's thresholds, each score to the last bit) and metrics equal those
+// of the experiments' in-process pipeline (cached descriptors, the model trained and scored in
+// memory) that computed them before.
+TEST(Experiments, Fig9AndFig11OnTheSweepEngineEqualTheInProcessPipeline) {
+  testing::TempDir dir("experiments_engine");
+  const std::string work = dir.File("work");
+  WriteCandidates(work + "/candidates/train.h5", MakeSet(31, 6, 4, "train_", true));
+  WriteCandidates(work + "/candidates/test_hard.h5", MakeSet(32, 3, 4, "test_", true));
+  const std::vector<std::string> settings = {
+      "experiment.work_dir=" + work, "experiment.test_datasets=test_hard", "eval.bootstrap_replicates=20",
+      "svm.c_grid=1,16", "svm.gamma_grid=log2:-9:-5:2", "svm.folds=2",
+      "experiment.radius_values=0.4,0.5", "experiment.plot=false"};
+  std::string options = " --quiet";
+  for (const std::string& setting : settings) options += " --set " + setting;
+  std::string output;
+  ASSERT_EQ(testing::RunCommand(Cylhon("fig9") + options + " --out " + dir.File("engine"), &output), 0) << output;
+
+  ExperimentContext context;
+  for (const std::string& setting : settings) context.config.Set(setting);
+  context.run = RunOptionsBinding().Parse(context.config);
+  const ExperimentSetup setup = ExperimentSetup::From(context);
+  const SvmOptions svm = DefaultHyperParameters(setup);
+  std::vector<MetricsRow> rows;
+  std::vector<LabelledRoc> curves;
+  for (const char* radius : {"0.4", "0.5"}) {
+    Config one = context.config;
+    one.Set(std::string("descriptor.radius_m=") + radius);
+    const DescriptorOptions descriptor = DescriptorOptionsBinding().Parse(one);
+    const DescriptorSet train = SelectViews(CachedDescriptors(setup, "train", descriptor), false);
+    const DescriptorSet test = SelectViews(CachedDescriptors(setup, "test_hard", descriptor), false);
+    const auto scores = TrainAndScore(setup, train, test, svm, std::string("r") + radius);
+    rows.push_back(Summarise(setup, scores, "cylhon", "test_hard", std::string("radius_m=") + radius));
+    curves.push_back(Roc(scores, "cylhon", "test_hard", std::string("radius_m=") + radius));
+  }
+  WriteMetricsCsv(dir.File("in_process.csv"), rows);
+  std::stringstream roc;
+  roc << std::ifstream(dir.File("engine/roc.csv")).rdbuf();
+  EXPECT_EQ(roc.str(), RocCsv(curves));
+
+  const auto engine = CsvRows(dir.File("engine/metrics.csv"));
+  const auto expected = CsvRows(dir.File("in_process.csv"));
+  ASSERT_EQ(expected.size(), 3u);
+  const auto column = [](const std::vector<std::string>& header, const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  size_t compared = 0;
+  for (size_t r = 1; r < expected.size(); ++r) {
+    for (size_t e = 1; e < engine.size(); ++e) {
+      const size_t breakdown = column(engine[0], "breakdown");
+      if (engine[e][2] != expected[r][2] || (breakdown < engine[e].size() && !engine[e][breakdown].empty()))
+        continue;
+      for (size_t c = 0; c < expected[0].size(); ++c) {
+        const size_t at = column(engine[0], expected[0][c]);
+        ASSERT_LT(at, engine[e].size()) << expected[0][c];
+        EXPECT_EQ(engine[e][at], expected[r][c]) << expected[r][2] << " " << expected[0][c];
+      }
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 2u);
+
+  // Fig. 11: CPC, Max-SPC and SPC at the paper's configuration. Its CPC model is Fig. 9's at the
+  // configured radius (0.5), the same node: it trains the SPC model only.
+  const auto trained = [&] {
+    int count = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(work + "/nodes/train"))
+      count += std::filesystem::exists(entry.path() / "model.svm") ? 1 : 0;
+    return count;
+  };
+  EXPECT_EQ(trained(), 2);
+  ASSERT_EQ(testing::RunCommand(Cylhon("fig11") + options + " --out " + dir.File("engine11"), &output), 0) << output;
+  EXPECT_EQ(trained(), 3);
+  DescriptorOptions all_views = setup.descriptor;
+  all_views.views = DescribeViews::kAll;
+  const DescriptorSet train_all = CachedDescriptors(setup, "train", all_views);
+  const DescriptorSet test_all = CachedDescriptors(setup, "test_hard", all_views);
+  const auto cpc = TrainAndScore(setup, SelectViews(train_all, false), SelectViews(test_all, false), svm, "cpc");
+  const auto spc = TrainAndScore(setup, SelectViews(train_all, true), SelectViews(test_all, true), svm, "spc");
+  ASSERT_FALSE(spc.empty());
+  const std::vector<LabelledRoc> curves11 = {Roc(cpc, "CPC", "test_hard", "views"),
+                                             Roc(MaxOverViews(spc), "Max-SPC", "test_hard", "views"),
+                                             Roc(spc, "SPC", "test_hard", "views")};
+  std::stringstream roc11;
+  roc11 << std::ifstream(dir.File("engine11/roc.csv")).rdbuf();
+  EXPECT_EQ(roc11.str(), RocCsv(curves11));
 }
 
 TEST(Experiments, MissingCandidatesNameTheFile) {

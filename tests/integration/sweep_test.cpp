@@ -164,6 +164,37 @@ TEST_F(Sweep, BaselineMethodsRunPclsGlobalDescriptorsOnTheSameCandidates) {
   EXPECT_EQ(esf_nodes, 2);
   const std::string table = Bytes(out + "/table.md");
   EXPECT_NE(table.find("ESF"), std::string::npos) << table;
+
+  // Recorded candidates as [sweep] train and test (a user's own recordings; the paper's Fig. 9 and
+  // 10 on make reproduce's stores): the reconstruct nodes' candidates.h5 copied out. Only describe,
+  // train and evaluate run, in a fresh cache, and the metrics are the simulated sweep's, byte for
+  // byte (the same candidates, the same dataset names).
+  fs::create_directories(dir_.File("recorded"));
+  for (const auto& entry : fs::directory_iterator(dir_.File("work") + "/reconstruct")) {
+    if (!entry.is_directory()) continue;
+    const std::string name = entry.path().filename().string();
+    fs::copy_file(entry.path() / "candidates.h5",
+                  dir_.File("recorded/" + name.substr(0, name.rfind('-')) + ".h5"));
+  }
+  const std::string train = dir_.File("recorded/sweep_train.h5"), test = dir_.File("recorded/sweep_test.h5");
+  const std::string recorded = WriteSweep("recorded.ini", "axis = descriptor.radius_m: 0.4, 0.5\n",
+                                          "work_recorded", "cpc, esf, vfh", train, test);
+  const auto recorded_runs = StageRuns(Cylhon("sweep --config " + recorded + " --out " + dir_.File("recorded_out")));
+  EXPECT_EQ(recorded_runs, (std::map<std::string, int>{{"simulate", 0}, {"calibrate", 0}, {"reconstruct", 0},
+                                                        {"describe", 8}, {"train", 4}, {"evaluate", 4}}));
+  EXPECT_EQ(Bytes(dir_.File("recorded_out/metrics.csv")), metrics);
+  // A key of a stage that made them cannot reach them: exit 1 naming the axis and the store, no
+  // output, no node.
+  const std::string upstream = WriteSweep(
+      "upstream.ini", "axis = kinect.disparity_sigma_px: 0.05, 0.1\naxis = descriptor.radius_m: 0.4\n",
+      "work_upstream", "cpc", train, test);
+  std::string output;
+  EXPECT_EQ(testing::RunCommand(std::string(CYLHON_BINARY) + " sweep --config " + upstream + " --out " +
+                                    dir_.File("upstream_out"), &output), 1) << output;
+  EXPECT_NE(output.find("axis kinect.disparity_sigma_px changes [kinect]"), std::string::npos) << output;
+  EXPECT_NE(output.find("sweep_test.h5 cannot follow"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(dir_.File("upstream_out")));
+  EXPECT_FALSE(fs::exists(dir_.File("work_upstream")));
 }
 
 // The Slurm sweep submitter on a one-node cluster (skipped, with the reason, where Slurm cannot run):

@@ -39,12 +39,15 @@ class Sweep : public ::testing::Test {
     WriteDataset(dir_.File("sweep_test.ini"), "sweep_test", 2, 2);
     assets_ = std::filesystem::exists(DefaultAssetCache()) ? "false" : "true";
   }
-  // A sweep config: `axes` lines under [sweep], nodes in `work`.
+  // A sweep config: `axes` lines under [sweep], nodes in `work`; the datasets simulated from the two
+  // configs, or `train` and `test` as given (recorded candidates).
   std::string WriteSweep(const std::string& name, const std::string& axes, const std::string& work,
-                         const std::string& methods = "cpc") {
+                         const std::string& methods = "cpc", const std::string& train = "",
+                         const std::string& test = "") {
     const std::string path = dir_.File(name);
-    std::ofstream(path) << "[sweep]\n" << axes << "train = " << dir_.File("sweep_train.ini")
-                        << "\ntest = " << dir_.File("sweep_test.ini")
+    std::ofstream(path) << "[sweep]\n" << axes << "train = "
+                        << (train.empty() ? dir_.File("sweep_train.ini") : train)
+                        << "\ntest = " << (test.empty() ? dir_.File("sweep_test.ini") : test)
                         << "\nsimulator_axes_on = test\nmethods = " << methods << "\ntitle = A sweep's title, quoted\nwork_dir = "
                         << dir_.File(work) << "\n[dataset]\ngenerated_assets = " << assets_
                         << "\n[svm]\ngrid_search = false\n[eval]\nbootstrap_replicates = 20\n";
