@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # The main job (`make reproduce`): from nothing to results/. Each stage is skipped when its output is
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
-#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--models-only] [--dry-run]
+#   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--results DIR]
+#                        [--models-only] [--dry-run] [--step NAME]
 # --models-only: only the shipped detectors (models/), from the train candidates already in WORK.
 # --dry-run: print the step graph (the makefile the run would use) and stop.
+# --step NAME: only that step (the graph's steps below; scripts/slurm/submit_reproduce.sh submits
+# each as a job). --results DIR: the experiments' and studies' folder (default results).
 #
 # The work is a graph of steps, run by `make -j JOBS` (GNU make only schedules: every step is this
 # script again with --step NAME):
@@ -26,6 +29,7 @@ BUILD=build
 JOBS=1
 WORK=${CYLHON_WORK:-cache/work}
 MODELS=models
+RESULTS=results
 MODELS_ONLY=0
 STEP=
 DRY_RUN=0
@@ -35,6 +39,7 @@ while [[ $# -gt 0 ]]; do
     --jobs) JOBS=$2; shift 2 ;;
     --work) WORK=$2; shift 2 ;;
     --models) MODELS=$2; shift 2 ;;
+    --results) RESULTS=$2; shift 2 ;;
     --models-only) MODELS_ONLY=1; shift ;;
     --step) STEP=$2; shift 2 ;;
     --dry-run) DRY_RUN=1; shift ;;
@@ -226,14 +231,14 @@ ship_models() {
 # ---- the steps that run experiments, studies and the results' index ----
 step_experiment() {
   "$CYLHON" experiment "$1" --threads "$NPROC" --config configs/experiments/all.ini \
-    --set "experiment.work_dir=$WORK" --out "results/$1"
+    --set "experiment.work_dir=$WORK" --out "$RESULTS/$1"
 }
 # A study's nodes are cached in cache/sweeps (the sweeps' work_dir): recordings shared by studies are
 # simulated once, and a rerun computes only what changed.
 step_sweep() {
-  "$CYLHON" sweep --threads "$NPROC" --config "configs/sweeps/$1.ini" --out "results/sweeps/$1"
+  "$CYLHON" sweep --threads "$NPROC" --config "configs/sweeps/$1.ini" --out "$RESULTS/sweeps/$1"
 }
-step_readme() { /usr/bin/python3 scripts/results_readme.py results; }
+step_readme() { /usr/bin/python3 scripts/results_readme.py "$RESULTS"; }
 
 run_step() {
   case "$1" in
@@ -288,8 +293,8 @@ schedule() {
   fi
   for step in readme models ${DATASETS[*]/#/dataset-} "${EXPERIMENTS[@]}" "${SWEEPS[@]}"; do
     [[ $MODELS_ONLY -eq 0 || $step == models ]] || continue
-    printf '%s:\n\t@%q --build %q --jobs %q --work %q --models %q --step %s 2>&1 | sed -u "s/^/[%s] /"\n' \
-      "$step" "$0" "$BUILD" "$JOBS" "$WORK" "$MODELS" "$step" "$step"
+    printf '%s:\n\t@%q --build %q --jobs %q --work %q --models %q --results %q --step %s 2>&1 | sed -u "s/^/[%s] /"\n' \
+      "$step" "$0" "$BUILD" "$JOBS" "$WORK" "$MODELS" "$RESULTS" "$step" "$step"
   done
 }
 if [[ $DRY_RUN -eq 1 ]]; then schedule; exit 0; fi
@@ -316,4 +321,4 @@ if [[ -f $WORK/reproduce-times.txt ]]; then
 fi
 if [[ $status -ne 0 ]]; then log "a step failed (its lines above say which): stopping"; exit "$status"; fi
 if [[ $MODELS_ONLY -eq 1 ]]; then log "done: $MODELS (--models-only)"; exit 0; fi
-log "done: results/ (see results/README.md)"
+log "done: $RESULTS/ (see $RESULTS/README.md)"

@@ -1,23 +1,31 @@
 #!/usr/bin/env bash
-# Submits the whole `make reproduce` pipeline to Slurm as job arrays chained with --dependency=afterok:
-#   for each dataset (train test_hard test_easy scenes):
+# Submits the whole `make reproduce` pipeline to Slurm: the datasets as job arrays, then every other
+# step of scripts/reproduce.sh's graph as one job, chained with --dependency=afterok as the graph says
+# (`scripts/reproduce.sh --dry-run` prints it; this script reads it from there):
+#   for each dataset (the graph's dataset-D steps: train test_hard test_easy scenes crowd):
 #     simulate.sbatch    --array=0-(N-1)%K   sessions of configs/datasets/<dataset>.ini -> recordings/<dataset>
 #     calibrate          one job, afterok:simulate       -> recordings/<dataset>/calibration.yml
 #     reconstruct.sbatch --array=0-(N-1)%K, afterok:calibrate -> candidates/<dataset>.shard<k>of<N>.h5
 #     merge.sbatch       one job, afterok:reconstruct    -> candidates/<dataset>.h5
-#   experiment all       one job, afterok:every merge    -> results/ (as scripts/reproduce.sh)
+#   every other step     `scripts/reproduce.sh --step NAME`, afterok the steps it reads (and table1 for
+#                        the paper experiments): models, experiment-E -> RESULTS/E, sweep-S (the studies)
+#                        -> RESULTS/sweeps/S, readme (RESULTS/README.md) last
 # Stages whose output is complete are not submitted again (calibration.yml marks a finished recording,
-# candidates/<dataset>.h5 finished candidates), and every task skips shards already written, so after a
-# failure rerun this script: only what is missing runs.
+# candidates/<dataset>.h5 finished candidates), every task skips shards already written, and every
+# step skips what is up to date, so after a failure rerun this script: only what is missing runs.
 #   scripts/slurm/submit_reproduce.sh [--shards N] [--max-running K] [--work DIR] [--results DIR]
 #       [--cylhon PATH] [--datasets "train test_hard ..."] [--no-experiment] [--dry-run] [-- SBATCH_OPTIONS...]
 #   --shards N       tasks per array (default 8); --max-running K: at most K of them at once (default N)
 #   --work DIR       shared work folder every node sees (default cache/work, as reproduce.sh)
-#   --cylhon PATH    the cylhon executable, on a shared file system (default build/cylhon)
-#   --no-experiment  stop after the candidate stores (no experiment job)
+#   --results DIR    the experiments' and studies' folder (default results)
+#   --cylhon PATH    the cylhon executable, on a shared file system (default build/cylhon); its folder
+#                    is reproduce.sh's --build
+#   --datasets LIST  these datasets as arrays (default: every dataset of the graph); another dataset a
+#                    step needs runs as one job (reproduce.sh --step dataset-D)
+#   --no-experiment  stop after the candidate stores (no step after the datasets)
 #   --dry-run        print the sbatch commands instead of submitting
 #   SBATCH_OPTIONS   passed to every sbatch, e.g. -- --partition=cpu --account=proj --time=04:00:00
-# Logs go to WORK/slurm-logs/. Watch with `squeue -u $USER`; the last job id printed is the experiment.
+# Logs go to WORK/slurm-logs/. Watch with `squeue -u $USER`; the last job id printed is readme's.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 SHARDS=8
@@ -25,7 +33,7 @@ MAX_RUNNING=
 WORK=${CYLHON_WORK:-cache/work}
 RESULTS=results
 CYLHON=build/cylhon
-DATASETS="train test_hard test_easy scenes"
+DATASETS=
 DRY_RUN=0
 EXPERIMENT=1
 SBATCH_OPTIONS=()
@@ -45,6 +53,18 @@ while [[ $# -gt 0 ]]; do
 done
 [[ $SHARDS =~ ^[1-9][0-9]*$ ]] || { echo "submit_reproduce.sh: --shards must be a positive integer" >&2; exit 2; }
 MAX_RUNNING=${MAX_RUNNING:-$SHARDS}
+# The graph: "step: prerequisites | order-only prerequisites" lines of reproduce.sh's makefile.
+declare -A NEEDS=()
+STEPS=()
+while IFS= read -r line; do
+  [[ $line == .PHONY:* ]] && read -r -a STEPS <<<"${line#.PHONY:}"
+  [[ $line =~ ^([a-z][a-z0-9_-]*):\ (.+)$ ]] || continue
+  [[ ${BASH_REMATCH[1]} == all ]] && continue
+  NEEDS[${BASH_REMATCH[1]}]=${BASH_REMATCH[2]//|/}
+done < <(scripts/reproduce.sh --dry-run)
+if [[ -z $DATASETS ]]; then
+  for step in "${STEPS[@]}"; do [[ $step == dataset-* ]] && DATASETS+="${step#dataset-} "; done
+fi
 mkdir -p "$WORK/recordings" "$WORK/candidates" "$WORK/slurm-logs" "$RESULTS"
 WORK=$(cd "$WORK" && pwd)
 RESULTS=$(cd "$RESULTS" && pwd)
@@ -76,7 +96,9 @@ log() { echo "[submit_reproduce] $*" >&2; }
 # On the login node: the asset cache must be on the shared file system.
 if [[ $DRY_RUN == 1 ]]; then log "(dry run) scripts/fetch_assets.sh"; else scripts/fetch_assets.sh; fi
 merges=()
+declare -A JOB_OF=()  # step -> its job id ("" when complete before this submission)
 for dataset in $DATASETS; do
+  JOB_OF[dataset-$dataset]=""
   recording=$WORK/recordings/$dataset
   candidates=$WORK/candidates/$dataset.h5
   calibrated=""
@@ -97,6 +119,7 @@ for dataset in $DATASETS; do
       "$SLURM_DIR/merge.sbatch" "$candidates" "$SHARDS"
     merged=$JOB_ID
     merges+=("$merged")
+    JOB_OF[dataset-$dataset]=$merged
     log "$dataset: reconstruct array $reconstructed, merge $merged"
   fi
 done
@@ -105,8 +128,23 @@ if [[ $EXPERIMENT == 0 ]]; then
   echo "${merges[*]:-}"
   exit 0
 fi
-submit "${merges[*]:-}" --job-name=experiment-all --output="$LOGS/%x-%j.out" \
-  --wrap="exec \"$CYLHON\" experiment all --config configs/experiments/all.ini --set experiment.work_dir=\"$WORK\" --out \"$RESULTS\""
-experiment=$JOB_ID
-log "experiment all: job $experiment (after ${merges[*]:-nothing}); logs in $LOGS"
-echo "$experiment"
+BUILD_DIR=$(dirname "$CYLHON")
+# submit_step STEP: submits what STEP needs first (depth first), then STEP after those jobs.
+submit_step() {
+  local step=$1 need after=()
+  [[ -v JOB_OF[$step] ]] && return 0
+  for need in ${NEEDS[$step]:-}; do
+    submit_step "$need"
+    [[ -n ${JOB_OF[$need]} ]] && after+=("${JOB_OF[$need]}")
+  done
+  submit "${after[*]:-}" --job-name="$step" --output="$LOGS/%x-%j.out" \
+    --wrap="exec scripts/reproduce.sh --build \"$BUILD_DIR\" --work \"$WORK\" --results \"$RESULTS\" --step $step"
+  JOB_OF[$step]=$JOB_ID
+  log "$step: job $JOB_ID${after[*]:+ (after ${after[*]})}"
+}
+for step in "${STEPS[@]}"; do
+  [[ $step == dataset-* || $step == all ]] && continue
+  submit_step "$step"
+done
+log "every step submitted; logs in $LOGS; results/README.md last (job ${JOB_OF[readme]})"
+echo "${JOB_OF[readme]}"

@@ -4,6 +4,7 @@
 //    the merged store with a single run byte for byte; then, on a larger store, scancels one array
 //    task mid-run, resubmits it, and compares the merge with a single run again. Skipped (with the
 //    script's reason) when the daemons cannot start here (Slurm not installed, not root, ...).
+//  - submit_reproduce.sh --dry-run: the whole make reproduce graph as Slurm jobs.
 //  - Resumability: `describe` killed with SIGKILL while it writes leaves no file under the final name;
 //    rerunning completes it, equal to an uninterrupted run.
 #include <gtest/gtest.h>
@@ -16,7 +17,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <random>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "core/rng.h"
@@ -82,6 +87,55 @@ TEST(Slurm, DescribeArrayAndMergeEqualASingleRun) {
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("PASS"), std::string::npos) << output;
   std::cout << output;
+}
+
+// submit_reproduce.sh --dry-run (no Slurm needed): the datasets as arrays, then one job per other
+// step of reproduce.sh's graph, each after the jobs of the steps it reads; table1 before the paper
+// experiments; results/README.md after every experiment, study and the shipped models.
+TEST(SubmitReproduce, EveryStepOfTheGraphIsOneJobAfterWhatItReads) {
+  testing::TempDir dir("submit_reproduce");
+  std::string output;
+  ASSERT_EQ(cylhon::testing::RunCommand(std::string(CYLHON_SOURCE_DIR) + "/scripts/slurm/submit_reproduce.sh --dry-run --work " +
+                                            dir.File("work") + " --results " + dir.File("results") + " 2>&1",
+                                        &output),
+            0)
+      << output;
+  // "[submit_reproduce] STEP: job ID (after ID ID ...)" per step; "D: ... merge ID" per dataset.
+  std::map<std::string, std::string> job;
+  std::map<std::string, std::set<std::string>> after;
+  const std::regex step_line(R"(\[submit_reproduce\] ([a-z0-9_-]+): job ([0-9]+)(?: \(after ([0-9 ]+)\))?)");
+  const std::regex merge_line(R"(\[submit_reproduce\] ([a-z0-9_]+): reconstruct array [0-9]+, merge ([0-9]+))");
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch match;
+    if (std::regex_search(line, match, merge_line)) job["dataset-" + match[1].str()] = match[2];
+    if (!std::regex_search(line, match, step_line)) continue;
+    job[match[1]] = match[2];
+    std::istringstream ids(match[3].str());
+    for (std::string id; ids >> id;) after[match[1]].insert(id);
+  }
+  std::set<std::string> sweeps;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(CYLHON_SOURCE_DIR) + "/configs/sweeps"))
+    if (entry.path().extension() == ".ini") sweeps.insert("sweep-" + entry.path().stem().string());
+  for (const std::string& sweep : sweeps) {
+    ASSERT_TRUE(job.count(sweep)) << sweep << "\n" << output;
+    EXPECT_TRUE(after[sweep].empty()) << sweep;  // a study reads no dataset of the graph
+  }
+  for (const char* step : {"dataset-train", "dataset-test_hard", "dataset-test_easy", "dataset-scenes",
+                           "dataset-crowd", "models", "experiment-table1", "experiment-fig9", "experiment-fig10",
+                           "experiment-fig11", "experiment-orientation", "experiment-table2",
+                           "experiment-detection", "readme"})
+    ASSERT_TRUE(job.count(step)) << step << "\n" << output;
+  EXPECT_EQ(after["models"], std::set<std::string>{job["dataset-train"]});
+  EXPECT_EQ(after["experiment-fig9"], (std::set<std::string>{job["dataset-train"], job["dataset-test_hard"],
+                                                             job["dataset-test_easy"], job["experiment-table1"]}));
+  EXPECT_EQ(after["experiment-detection"],
+            (std::set<std::string>{job["dataset-crowd"], job["dataset-scenes"], job["models"]}));
+  std::set<std::string> before_readme;
+  for (const auto& [step, id] : job)
+    if (step != "readme" && step.rfind("dataset-", 0) != 0) before_readme.insert(id);
+  EXPECT_EQ(after["readme"], before_readme);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("results/README.md")));  // a dry run submits nothing
 }
 
 // Runs `cylhon describe` as a child process; returns its pid.
