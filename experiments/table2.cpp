@@ -30,8 +30,18 @@
 #include "io/oni.h"
 #include "io/recording.h"
 
+#ifndef CYLHON_SOURCE_DIR
+#define CYLHON_SOURCE_DIR "."
+#endif
+
 namespace cylhon {
 namespace {
+
+// A file inside the source tree by its path there (the same text in every checkout), else as given.
+std::string SourceRelative(const std::string& path) {
+  const std::string root = std::string(CYLHON_SOURCE_DIR) + "/";
+  return path.rfind(root, 0) == 0 ? path.substr(root.size()) + " (in the source tree)" : path;
+}
 
 namespace fs = std::filesystem;
 
@@ -371,7 +381,8 @@ void RunTable2(const ExperimentContext& context) {
       "# table2: the [baselines] options and the thresholds chosen on `" +
           options.threshold_dataset + "`\n[baselines]\n" +
           BaselineOptionsBinding().Format(options) + "# pcl_svm_path used: " +
-          pcl_options.svm_path + "\n# hog_threshold = " + std::to_string(hog_setup.eval.threshold) +
+          SourceRelative(pcl_options.svm_path) + ", content hash " +
+          Hex64(StableFileHash(pcl_options.svm_path)) + "\n# hog_threshold = " + std::to_string(hog_setup.eval.threshold) +
           "\n# pcl_people_threshold = " + std::to_string(pcl_setup.eval.threshold) + "\n");
 
   if (sheet_samples.empty()) {
