@@ -27,14 +27,13 @@ namespace fs = std::filesystem;
 // leaves them cached); without the sections of simulate, calibrate and reconstruct for adopted
 // candidates (they were made already: those keys change nothing).
 std::string StageConfigText(const Config& config, int stage, bool baseline, bool adopted) {
-  const int describe = StageOfSection("descriptor");
   std::vector<std::pair<std::string, std::string>> omit;
   for (const auto& [section, keys] : config.sections()) {
     const int owner = StageOfSection(section);
     for (const auto& [key, value] : keys) {
       if (owner < 0 || owner > stage || (section == "run" && key != "seed") ||
           (baseline && section == "descriptor") ||
-          (adopted && owner < describe && section != "run"))
+          (adopted && MakesCandidates(section)))
         omit.emplace_back(section, key);
     }
   }

@@ -79,6 +79,11 @@ int StageOfSection(const std::string& section) {
   return -1;
 }
 
+bool MakesCandidates(const std::string& section) {
+  const int owner = StageOfSection(section);
+  return owner >= 0 && owner < StageOfSection("descriptor") && section != "run";
+}
+
 namespace {
 
 // The [sweep] methods: name, what it describes (ViewsOfMethod), label in the results.
@@ -355,21 +360,20 @@ SweepPlan PlanSweep(const Config& config, const Schema& schema) {
     }
   }
   // Recorded candidates cannot follow a key of the stages that made them.
-  const int describe_stage = StageOfSection("descriptor");
   for (const SweepDataset& dataset : plan.datasets) {
     if (!dataset.Adopted()) continue;
     for (size_t i = 0; i < plan.axes.size(); ++i) {
       const std::string& section = plan.axes[i].section;
-      if (plan.AxisApplies(i, dataset) && section != "run" && StageOfSection(section) < describe_stage) {
+      if (plan.AxisApplies(i, dataset) && sweep_detail::MakesCandidates(section)) {
         throw Error(where_of("axis") + ": [sweep] axis " + plan.axes[i].Name() + " changes [" +
-                    plan.axes[i].section + "], which the recorded candidates " + dataset.candidates +
+                    section + "], which the recorded candidates " + dataset.candidates +
                     " cannot follow (they are described as they are: sweep keys of [descriptor], "
                     "[scan_negatives], [svm] or [eval], or give the dataset's config)");
       }
     }
     for (const std::string& assignment : dataset.train ? plan.options.train_set : plan.options.test_set) {
       const std::string section = assignment.substr(0, assignment.find('.'));
-      if (StageOfSection(section) >= 0 && StageOfSection(section) < describe_stage && section != "run") {
+      if (sweep_detail::MakesCandidates(section)) {
         const char* key = dataset.train ? "train_set" : "test_set";
         throw Error(where_of(key) + ": [sweep] " + key + " '" + assignment + "' changes [" + section +
                     "], which the recorded candidates " + dataset.candidates + " cannot follow");

@@ -17,6 +17,9 @@ struct GraphStage {
 const std::vector<GraphStage>& GraphStages();
 /// \brief The index in GraphStages() of the stage that reads `section` first, or -1 (none reads it).
 int StageOfSection(const std::string& section);
+/// \brief True for the sections of simulate, calibrate and reconstruct but [run] (its seed reaches
+/// every stage): what recorded candidates were made with, and cannot follow.
+bool MakesCandidates(const std::string& section);
 
 /// \brief What a method describes: "cpc" (complete point clouds), "single" (each Kinect's view),
 /// "esf" or "vfh" (PCL's global descriptor of the complete point clouds).
