@@ -88,6 +88,12 @@ Eigen::Vector2f GaussianPair(uint64_t seed, uint64_t pixel, uint64_t channel) {
   const float angle = 6.2831853f * u2;
   return Eigen::Vector2f(radius * std::cos(angle), radius * std::sin(angle));
 }
+// The first draw of GaussianPair(seed, pixel, channel) alone (the same bits, without the sine).
+float Gaussian(uint64_t seed, uint64_t pixel, uint64_t channel) {
+  const float u1 = static_cast<float>(Uniform(seed, pixel, channel));
+  const float u2 = static_cast<float>(Uniform(seed, pixel, channel + 4));
+  return std::sqrt(-2.0f * std::log(u1)) * std::cos(6.2831853f * u2);
+}
 enum Channel : uint64_t { kJitter = 0, kDisparity = 1, kInterference = 2 };
 
 int Wrap(int i, int n) {
@@ -102,11 +108,18 @@ Eigen::Vector3f SampleTexture(const Texture& texture, float u, float v) {
   const float fx = std::floor(x), fy = std::floor(y);
   const float ax = x - fx, ay = y - fy;
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  // The four texels, wrapped (the modulo only where a neighbour leaves the texture).
+  const bool inside_x = x0 >= 0 && x0 + 1 < texture.width;
+  const bool inside_y = y0 >= 0 && y0 + 1 < texture.height;
+  const int cols[2] = {inside_x ? x0 : Wrap(x0, texture.width),
+                       inside_x ? x0 + 1 : Wrap(x0 + 1, texture.width)};
+  const int rows[2] = {inside_y ? y0 : Wrap(y0, texture.height),
+                       inside_y ? y0 + 1 : Wrap(y0 + 1, texture.height)};
   Eigen::Vector3f result = Eigen::Vector3f::Zero();
   for (int dy = 0; dy < 2; ++dy) {
     for (int dx = 0; dx < 2; ++dx) {
       const float w = (dx ? ax : 1 - ax) * (dy ? ay : 1 - ay);
-      const int col = Wrap(x0 + dx, texture.width), row = Wrap(y0 + dy, texture.height);
+      const int col = cols[dx], row = rows[dy];
       const uint8_t* p = &texture.rgb[(static_cast<size_t>(row) * texture.width + col) * 3];
       result += w * Eigen::Vector3f(p[0], p[1], p[2]) / 255.0f;
     }
@@ -256,7 +269,11 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
         packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
         packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
       }
+      // A tile's rays are coherent: Embree's coherent packet traversal takes half the time (sim_bench).
+      // Its triangle test rounds differently from the incoherent one in the last bit of t, u, v: a
+      // ray through the shared edge of two triangles can take the other one (issue 18's note).
       rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       rtcIntersect16(valid, impl_->rtc_scene, &context, &packet);
 
       // ---- per hit: shading, range, grazing; set up the projector shadow rays ----
@@ -353,7 +370,7 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
         double z = view.true_depth_m[pixel];
         double disparity = fb / z;
         if (options.disparity_noise && options.disparity_sigma_px > 0) {
-          disparity += options.disparity_sigma_px * GaussianPair(seed, pixel, kDisparity).x();
+          disparity += options.disparity_sigma_px * Gaussian(seed, pixel, kDisparity);
         }
         if (options.quantisation) {
           disparity = std::round(disparity / options.disparity_step_px) * options.disparity_step_px;
