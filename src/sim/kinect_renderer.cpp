@@ -269,9 +269,10 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
         packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
         packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
       }
-      // A tile's rays are coherent: Embree's coherent packet traversal takes half the time (sim_bench).
-      // Its triangle test rounds differently from the incoherent one in the last bit of t, u, v: a
-      // ray through the shared edge of two triangles can take the other one (issue 18's note).
+      // A tile's rays are coherent: Embree's coherent packet traversal makes a `scenes` view 1.44×
+      // faster (sim_bench). Its triangle test rounds t, u, v differently from the incoherent one in
+      // the last bit: a ray through the shared edge of two triangles can take the other one
+      // (README, "Speed").
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       rtcIntersect16(valid, impl_->rtc_scene, &context, &packet);
