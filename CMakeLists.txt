@@ -146,6 +146,9 @@ endforeach()
 # Per-stage third-party libraries (kept out of the stages' public headers).
 if(TARGET cylhon_sim)
   target_link_libraries(cylhon_sim PUBLIC cylhon_body PRIVATE embree cylhon_deps_tinyobj ${OpenCV_LIBS})
+  # sqrt inline in the renderer's per-pixel code (nothing there reads errno; the same values).
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/kinect_renderer.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-math-errno)
 endif()
 if(TARGET cylhon_calib)
   target_link_libraries(cylhon_calib PRIVATE Ceres::ceres cylhon_deps_pcl)

@@ -127,6 +127,32 @@ Eigen::Vector3f SampleTexture(const Texture& texture, float u, float v) {
   return result;
 }
 
+// Another Kinect of the platform, as the interference test needs it.
+struct OtherKinect {
+  Eigen::Matrix3f kinect_R_world;
+  Eigen::Vector3f center;  // camera centre in the world
+  Intrinsics intrinsics;
+};
+
+// Whether a hit (with its geometric normal, of any length and sign) is inside another Kinect's
+// view and range, on the side of the surface that Kinect faces.
+bool SeenByAnother(const Eigen::Vector3f& hit, const Eigen::Vector3f& normal,
+                   const Eigen::Vector3f& camera_in_world, const std::vector<OtherKinect>& others,
+                   const KinectOptions& options) {
+  const float own_side = normal.dot(camera_in_world - hit);
+  for (const OtherKinect& other : others) {
+    const Eigen::Vector3f in_other = other.kinect_R_world * (hit - other.center);
+    if (in_other.z() < options.min_range_m || in_other.z() > options.max_range_m) continue;
+    const Intrinsics& k = other.intrinsics;
+    const double u = k.fx * in_other.x() / in_other.z() + k.cx;
+    const double v = k.fy * in_other.y() / in_other.z() + k.cy;
+    if (u < -0.5 || v < -0.5 || u > k.width - 0.5 || v > k.height - 0.5) continue;
+    if (own_side * normal.dot(other.center - hit) <= 0) continue;  // other sees the back side
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 struct KinectRenderer::Impl {
@@ -218,12 +244,7 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
   const double fb = K.fx * options.projector_baseline_m;  // d_px = f·b/z
   const float cos_max_incidence = static_cast<float>(std::cos(options.max_incidence_deg * M_PI / 180));
 
-  struct Other {
-    Eigen::Matrix3f kinect_R_world;
-    Eigen::Vector3f center;  // camera centre in the world
-    Intrinsics intrinsics;
-  };
-  std::vector<Other> others;
+  std::vector<OtherKinect> others;
   for (const KinectPose& other : other_kinects) {
     others.push_back({other.world_from_kinect.RotationMatrix().transpose().cast<float>(),
                       other.world_from_kinect.translation.cast<float>(), other.intrinsics});
@@ -347,26 +368,15 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
       for (int lane = 0; lane < 16; ++lane) {
         if (!candidate[lane]) continue;
         const int pixel = pixel_of_lane[lane];
-        if (options.interference_probability > 0 && !others.empty()) {
-          const Eigen::Vector3f& hit = hit_of_lane[lane];
-          const Eigen::Vector3f normal(packet.hit.Ng_x[lane], packet.hit.Ng_y[lane],
-                                       packet.hit.Ng_z[lane]);
-          const float own_side = normal.dot(camera_in_world - hit);
-          bool overlapped = false;
-          for (const Other& other : others) {
-            const Eigen::Vector3f in_other = other.kinect_R_world * (hit - other.center);
-            if (in_other.z() < options.min_range_m || in_other.z() > options.max_range_m) continue;
-            const Intrinsics& k = other.intrinsics;
-            const double u = k.fx * in_other.x() / in_other.z() + k.cx;
-            const double v = k.fy * in_other.y() / in_other.z() + k.cy;
-            if (u < -0.5 || v < -0.5 || u > k.width - 0.5 || v > k.height - 0.5) continue;
-            if (own_side * normal.dot(other.center - hit) <= 0) continue;  // other sees the back side
-            overlapped = true;
-            break;
-          }
-          if (overlapped && Uniform(seed, pixel, kInterference) < options.interference_probability) {
-            continue;
-          }
+        // Interference: the draw first, as the geometric test matters only for the share of pixels
+        // the draw would drop (the same pixels are dropped as with the test first).
+        if (options.interference_probability > 0 && !others.empty() &&
+            Uniform(seed, pixel, kInterference) < options.interference_probability &&
+            SeenByAnother(hit_of_lane[lane],
+                          Eigen::Vector3f(packet.hit.Ng_x[lane], packet.hit.Ng_y[lane],
+                                          packet.hit.Ng_z[lane]),
+                          camera_in_world, others, options)) {
+          continue;
         }
         double z = view.true_depth_m[pixel];
         double disparity = fb / z;
