@@ -96,6 +96,13 @@ float Gaussian(uint64_t seed, uint64_t pixel, uint64_t channel) {
 }
 enum Channel : uint64_t { kJitter = 0, kDisparity = 1, kInterference = 2 };
 
+// floor(x) for x in int's range without a libm call (x86-64's baseline has no rounding
+// instruction); exact, so the texture weights are those of std::floor, bit for bit.
+int Floor(float x) {
+  const int truncated = static_cast<int>(x);
+  return truncated - (x < static_cast<float>(truncated) ? 1 : 0);
+}
+
 int Wrap(int i, int n) {
   const int m = i % n;
   return m < 0 ? m + n : m;
@@ -105,9 +112,8 @@ Eigen::Vector3f SampleTexture(const Texture& texture, float u, float v) {
   // corner_uv is already V-flipped (assets.h): column = u·W, row = v·H, wrapped; bilinear.
   const float x = u * texture.width - 0.5f;
   const float y = v * texture.height - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
-  const float ax = x - fx, ay = y - fy;
-  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  const int x0 = Floor(x), y0 = Floor(y);
+  const float ax = x - static_cast<float>(x0), ay = y - static_cast<float>(y0);
   // The four texels, wrapped (the modulo only where a neighbour leaves the texture).
   const bool inside_x = x0 >= 0 && x0 + 1 < texture.width;
   const bool inside_y = y0 >= 0 && y0 + 1 < texture.height;
