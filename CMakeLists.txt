@@ -161,6 +161,9 @@ if(TARGET cylhon_descriptor)
 endif()
 if(TARGET cylhon_classify)
   target_link_libraries(cylhon_classify PRIVATE cylhon_deps_libsvm cylhon_deps_hdf5)
+  # The RBF dot products: two roundings per multiply-add in every clone (classify/rbf_dots.h).
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/classify/rbf_dots.cpp PROPERTIES
+                              COMPILE_OPTIONS -ffp-contract=off)
 endif()
 if(TARGET cylhon_baselines)
   target_link_libraries(cylhon_baselines PRIVATE cylhon_deps_pcl ${OpenCV_LIBS})

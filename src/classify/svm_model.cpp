@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "classify/rbf_dots.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/xz_file.h"
@@ -102,13 +103,13 @@ struct SvmModel::Impl {
   // A linear kernel's support vectors collapse to one weight vector: decision = w·x − rho, one
   // dot product per row instead of one per support vector.
   std::vector<double> linear_w;  // empty: not a linear model
-  // An RBF kernel's support vectors as one dense row-major matrix (l × the largest feature index),
-  // with their squared norms and coefficients: decision = Σ coef_i exp(−γ |s_i − x|²) − rho, with
+  // An RBF kernel's support vectors as one dense matrix (l × the largest feature index, packed by
+  // classify/rbf_dots.h), with their squared norms and coefficients: decision = Σ coef_i exp(−γ |s_i − x|²) − rho, with
   // |s_i − x|² = |s_i|² + |x|² − 2 s_i·x and every s_i·x of many rows one matrix product. double,
   // not float: the support vectors are the 8-significant-digit values libsvm saved (not floats),
   // and float's 1e-7 relative rounding of s·x would move the decision value by ~1e-6, where double
   // stays within ~1e-13 of libsvm's own sum of squared differences. Empty: not an RBF model.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rbf_sv;
+  RbfDotsMatrix rbf_sv;
   Eigen::VectorXd rbf_sv_squared;
   Eigen::VectorXd rbf_coef;
   // The matrix is built on the first batch (DenseRbf): `evaluate`, `train` and its grid search score
@@ -128,7 +129,7 @@ struct SvmModel::Impl {
         linear_w[static_cast<size_t>(node->index)] += model->sv_coef[0][sv] * node->value;
   }
   void DensifyRbf() {
-    rbf_sv.resize(0, 0);
+    rbf_sv = RbfDotsMatrix();
     rbf_sv_squared.resize(0);
     rbf_coef.resize(0);
     if (model->param.kernel_type != RBF) return;
@@ -141,13 +142,13 @@ struct SvmModel::Impl {
         dimension = std::max(dimension, node->index);
       }
     }
-    rbf_sv.setZero(model->l, dimension);
+    rbf_sv = RbfDotsMatrix(model->l, dimension);
     rbf_sv_squared.resize(model->l);
     rbf_coef.resize(model->l);
     for (int sv = 0; sv < model->l; ++sv) {
       double squared = 0.0;
       for (const svm_node* node = model->SV[sv]; node->index != -1; ++node) {
-        rbf_sv(sv, node->index - 1) = node->value;
+        rbf_sv.Set(sv, node->index - 1, node->value);
         squared += node->value * node->value;
       }
       rbf_sv_squared[sv] = squared;
@@ -157,39 +158,31 @@ struct SvmModel::Impl {
   // libsvm's decision values (positive for its first label) of `count` rows with the dense support
   // vectors: the value libsvm's svm_predict_values computes, to rounding.
   void RbfFirstLabelDecisions(const float* rows, int count, int dimension, double* out) const {
-    const int used = std::min<int>(dimension, static_cast<int>(rbf_sv.cols()));
-    // The rows as libsvm sees them (LibsvmValue), transposed: column r is row r.
-    thread_local Eigen::MatrixXd x;
-    thread_local Eigen::VectorXd x_squared;
-    thread_local Eigen::MatrixXd dots;
-    x.resize(used, count);
+    const int used = std::min(dimension, rbf_sv.dimension());
+    const int l = rbf_sv.rows();
+    // The rows as libsvm sees them (LibsvmValue), row after row, the support vectors' width.
+    thread_local std::vector<double> x;
+    thread_local std::vector<double> x_squared;
+    thread_local std::vector<double> dots;
+    x.assign(static_cast<size_t>(count) * rbf_sv.dimension(), 0.0);
     x_squared.resize(count);
     for (int r = 0; r < count; ++r) {
       const float* row = rows + static_cast<size_t>(r) * dimension;
-      double* column = x.col(r).data();
+      double* x_row = x.data() + static_cast<size_t>(r) * rbf_sv.dimension();
       double squared = 0.0;
       for (int d = 0; d < dimension; ++d) {
         const double value = row[d] != 0.0f ? LibsvmValue(row[d]) : 0.0;
-        if (d < used) column[d] = value;
+        if (d < used) x_row[d] = value;
         squared += value * value;
       }
       x_squared[r] = squared;
     }
-    const int l = static_cast<int>(rbf_sv.rows());
-    // dots = rbf_sv · x (l × count), in depth chunks of kRbfDepthChunk values added in order. One
-    // Eigen product splits its depth into panels sized from the CPU's L1 cache as CPUID reports it
-    // and adds the panels' sums in turn, so its bits would depend on the machine (half the scores
-    // of a 2560-value model changed between two cache sizes). A chunk no deeper than any panel
-    // Eigen picks (>= 248 doubles for an L1 of 16 KB or more) is one panel on every machine.
-    constexpr int kRbfDepthChunk = 128;
-    dots.setZero(l, count);
-    for (int first = 0; first < used; first += kRbfDepthChunk) {
-      const int depth = std::min(kRbfDepthChunk, used - first);
-      dots.noalias() += rbf_sv.middleCols(first, depth) * x.middleRows(first, depth);
-    }
+    // dots[r · l + sv] = s_sv · x_r, summed the same way on every CPU (classify/rbf_dots.h).
+    dots.resize(static_cast<size_t>(count) * l);
+    rbf_sv.Dots(x.data(), count, dots.data());
     const double gamma = model->param.gamma;
     for (int r = 0; r < count; ++r) {
-      const double* dot = dots.col(r).data();
+      const double* dot = dots.data() + static_cast<size_t>(r) * l;
       double sum = 0.0;
       for (int sv = 0; sv < l; ++sv) {
         // libsvm sums squared differences, never negative; the expansion can round below 0.

@@ -63,9 +63,10 @@ class SvmModel {
   /// \brief DecisionValue of `count` rows of `dimension` floats each (rows[r · dimension ..]) into
   /// out[0 .. count). For an RBF model the rows are one matrix product with the support vectors,
   /// K = S · Xᵀ, then exp(−γ (|s|² + |x|² − 2 s·x)): scoring a candidate's hypotheses or a frame's
-  /// cells together reads the support vectors once instead of once per row. Within ~1e-13 of
-  /// libsvm's value (its order of summation differs): `detect` scores so; the experiments and
-  /// `evaluate` score row by row with libsvm's bits.
+  /// cells together reads the support vectors once instead of once per row. Each s·x is summed in
+  /// one fixed order (classify/rbf_dots.h), so a row's value has the same bits on every CPU and in
+  /// any batch. Within ~1e-13 of libsvm's value (its order of summation differs): `detect` scores
+  /// so; the experiments and `evaluate` score row by row with libsvm's bits.
   void DecisionValues(const float* rows, int count, int dimension, double* out) const;
   /// \brief libsvm's own evaluation (svm_predict_values), the reference of the linear fast path.
   double LibsvmDecisionValue(const float* row, int dimension) const;

@@ -1,0 +1,91 @@
+// Built with -ffp-contract=off (CMakeLists.txt): a multiply and the add after it stay two roundings
+// in every clone, as in the SSE2 code the committed scores came from.
+#include "classify/rbf_dots.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace cylhon {
+namespace {
+
+// Four doubles in a GCC vector: AVX2's ymm in the avx2 clone, two SSE2 registers in the default
+// one. Each lane's arithmetic is the scalar one, so the clones give the same bits.
+typedef double Vec4 __attribute__((vector_size(32), aligned(8)));
+
+constexpr int kRowsPerTile = 4;
+
+// dots of the rows [first_row, first_row + 4) (x rows past `count` read as the last row and are not
+// stored) against support vector block `block`, over depth [first, first + depth).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void DotsKernel(const double* packed, int l, int dimension, const double* x, int count,
+                double* dots) {
+  constexpr int kLanes = RbfDotsMatrix::kLanes;
+  constexpr int kChunk = RbfDotsMatrix::kDepthChunk;
+  const int blocks = (l + kLanes - 1) / kLanes;
+  for (int first = 0; first < dimension; first += kChunk) {
+    const int depth = std::min(kChunk, dimension - first);
+    for (int block = 0; block < blocks; ++block) {
+      const double* s = packed + (static_cast<size_t>(block) * dimension + first) * kLanes;
+      const int lanes = std::min(kLanes, l - block * kLanes);
+      for (int r0 = 0; r0 < count; r0 += kRowsPerTile) {
+        const double* row[kRowsPerTile];
+        for (int j = 0; j < kRowsPerTile; ++j)
+          row[j] = x + static_cast<size_t>(std::min(r0 + j, count - 1)) * dimension + first;
+        // Eight accumulators, named so that they stay in registers: rows 0-3 × lanes 0-3 / 4-7.
+        Vec4 low0 = {}, high0 = {}, low1 = {}, high1 = {}, low2 = {}, high2 = {}, low3 = {},
+             high3 = {};
+        for (int k = 0; k < depth; ++k) {
+          Vec4 s_low, s_high;
+          std::memcpy(&s_low, s + static_cast<size_t>(k) * kLanes, sizeof s_low);
+          std::memcpy(&s_high, s + static_cast<size_t>(k) * kLanes + 4, sizeof s_high);
+          // vector × scalar: the scalar in every lane
+          const double x0 = row[0][k], x1 = row[1][k], x2 = row[2][k], x3 = row[3][k];
+          low0 = low0 + s_low * x0;
+          high0 = high0 + s_high * x0;
+          low1 = low1 + s_low * x1;
+          high1 = high1 + s_high * x1;
+          low2 = low2 + s_low * x2;
+          high2 = high2 + s_high * x2;
+          low3 = low3 + s_low * x3;
+          high3 = high3 + s_high * x3;
+        }
+        const Vec4 low[kRowsPerTile] = {low0, low1, low2, low3};
+        const Vec4 high[kRowsPerTile] = {high0, high1, high2, high3};
+        for (int j = 0; j < kRowsPerTile && r0 + j < count; ++j) {
+          double* out =
+              dots + static_cast<size_t>(r0 + j) * l + static_cast<size_t>(block) * kLanes;
+          double sums[kLanes];
+          std::memcpy(sums, &low[j], sizeof low[j]);
+          std::memcpy(sums + 4, &high[j], sizeof high[j]);
+          for (int lane = 0; lane < lanes; ++lane) out[lane] += sums[lane];
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+RbfDotsMatrix::RbfDotsMatrix(int l, int dimension)
+    : l_(l),
+      dimension_(dimension),
+      packed_(static_cast<size_t>((l + kLanes - 1) / kLanes) * dimension * kLanes, 0.0) {
+  CYLHON_CHECK(l >= 0 && dimension >= 0);
+}
+
+void RbfDotsMatrix::Set(int sv, int d, double value) {
+  CYLHON_CHECK(sv >= 0 && sv < l_ && d >= 0 && d < dimension_);
+  packed_[(static_cast<size_t>(sv / kLanes) * dimension_ + d) * kLanes + sv % kLanes] = value;
+}
+
+void RbfDotsMatrix::Dots(const double* x, int count, double* dots) const {
+  std::fill(dots, dots + static_cast<size_t>(count) * l_, 0.0);
+  if (count == 0 || l_ == 0 || dimension_ == 0) return;
+  DotsKernel(packed_.data(), l_, dimension_, x, count, dots);
+}
+
+}  // namespace cylhon
