@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "cpc/stages.h"
 
 namespace cylhon {
@@ -19,9 +20,8 @@ namespace {
 bool IsFinite(const Eigen::Vector3f& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 // Keeps a point with a usable normal, flipped so that n · (sensor − p) > 0 (sensor at the origin).
-void Keep(const Eigen::Vector3f& point, const pcl::Normal& pcl_normal, int kinect, OrientedCloud* out,
+void Keep(const Eigen::Vector3f& point, Eigen::Vector3f normal, int kinect, OrientedCloud* out,
           size_t* degenerate) {
-  Eigen::Vector3f normal(pcl_normal.normal_x, pcl_normal.normal_y, pcl_normal.normal_z);
   const float norm = normal.norm();
   if (!IsFinite(normal) || !(std::abs(norm - 1.0f) < 0.1f)) {
     ++*degenerate;
@@ -92,36 +92,11 @@ bool EdgeNormal(const OrganizedView& view, int u, int v, int radius_px, double m
 
 }  // namespace
 
-OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
-                                  const ReconstructOptions& options, size_t* degenerate,
-                                  size_t* edge_fallbacks) {
-  size_t local_degenerate = 0;
-  size_t* dropped = degenerate ? degenerate : &local_degenerate;
-  OrientedCloud out;
+std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& view,
+                                                  const ReconstructOptions& options) {
+  CYLHON_CHECK(options.normal_method != NormalMethod::kKnnPlaneFit);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  if (options.normal_method == NormalMethod::kKnnPlaneFit) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const auto& point : view.points_in_camera) {
-      if (IsFinite(point)) cloud->push_back(pcl::PointXYZ(point.x(), point.y(), point.z()));
-    }
-    if (cloud->size() < 3) {
-      *dropped += cloud->size();
-      return out;
-    }
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
-    estimation.setInputCloud(cloud);
-    estimation.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
-    estimation.setKSearch(options.normal_k);
-    estimation.setViewPoint(0, 0, 0);
-    pcl::PointCloud<pcl::Normal> normals;
-    estimation.compute(normals);
-    out.points.reserve(cloud->size());
-    for (size_t i = 0; i < cloud->size(); ++i) {
-      Keep((*cloud)[i].getVector3fMap(), normals[i], kinect, &out, dropped);
-    }
-    return out;
-  }
-
+  std::vector<Eigen::Vector3f> out(view.points_in_camera.size(), Eigen::Vector3f::Constant(nan));
   // Integral images need an organized cloud: NaN where there is no reading.
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->width = view.width;
@@ -138,10 +113,7 @@ OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
       (*cloud)[i] = pcl::PointXYZ(nan, nan, nan);
     }
   }
-  if (valid == 0 || view.width < 3 || view.height < 3) {
-    *dropped += valid;
-    return out;
-  }
+  if (valid == 0 || view.width < 3 || view.height < 3) return out;
   pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
   estimation.setNormalEstimationMethod(
       options.normal_method == NormalMethod::kIntegralCovariance
@@ -153,22 +125,80 @@ OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
   estimation.setInputCloud(cloud);
   pcl::PointCloud<pcl::Normal> normals;
   estimation.compute(normals);
-  out.points.reserve(valid);
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = Eigen::Vector3f(normals[i].normal_x, normals[i].normal_y, normals[i].normal_z);
+  return out;
+}
+
+OrientedCloud FinishViewNormals(const OrganizedView& view,
+                                const std::vector<Eigen::Vector3f>& integral_normals, int kinect,
+                                const ReconstructOptions& options, int first_row, int end_row,
+                                size_t* degenerate, size_t* edge_fallbacks) {
+  CYLHON_CHECK(integral_normals.size() == view.points_in_camera.size());
+  CYLHON_CHECK(0 <= first_row && first_row <= end_row && end_row <= view.height);
+  // Counted here and added once: threads finishing bands of one view write neighbouring counters.
+  size_t dropped_here = 0, fallbacks_here = 0;
+  size_t* dropped = &dropped_here;
+  OrientedCloud out;
+  const size_t first = static_cast<size_t>(first_row) * view.width;
+  const size_t end = static_cast<size_t>(end_row) * view.width;
+  out.points.reserve(end - first);
+  out.normals.reserve(end - first);
+  out.kinect.reserve(end - first);
+  const bool organized = view.width >= 3 && view.height >= 3;
   const int radius_px = std::max(1, static_cast<int>(std::lround(options.normal_smoothing_px / 3)));
-  for (size_t i = 0; i < cloud->size(); ++i) {
+  for (size_t i = first; i < end; ++i) {
     const Eigen::Vector3f& point = view.points_in_camera[i];
     if (!IsFinite(point)) continue;
-    pcl::Normal& normal = normals[i];
+    if (!organized) {  // no integral image was computed: every reading is dropped
+      ++*dropped;
+      continue;
+    }
+    Eigen::Vector3f normal = integral_normals[i];
     Eigen::Vector3f fallback;
-    if (options.edge_normals && !Eigen::Vector3f(normal.normal_x, normal.normal_y, normal.normal_z).allFinite() &&
+    if (options.edge_normals && !normal.allFinite() &&
         EdgeNormal(view, static_cast<int>(i % view.width), static_cast<int>(i / view.width), radius_px,
                    options.max_depth_change, &fallback)) {
-      normal.normal_x = fallback.x();
-      normal.normal_y = fallback.y();
-      normal.normal_z = fallback.z();
-      if (edge_fallbacks) ++*edge_fallbacks;
+      normal = fallback;
+      ++fallbacks_here;
     }
     Keep(point, normal, kinect, &out, dropped);
+  }
+  if (degenerate) *degenerate += dropped_here;
+  if (edge_fallbacks) *edge_fallbacks += fallbacks_here;
+  return out;
+}
+
+OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
+                                  const ReconstructOptions& options, size_t* degenerate,
+                                  size_t* edge_fallbacks) {
+  if (options.normal_method != NormalMethod::kKnnPlaneFit) {
+    return FinishViewNormals(view, IntegralImageNormals(view, options), kinect, options, 0,
+                             view.height, degenerate, edge_fallbacks);
+  }
+  size_t local_degenerate = 0;
+  size_t* dropped = degenerate ? degenerate : &local_degenerate;
+  OrientedCloud out;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& point : view.points_in_camera) {
+    if (IsFinite(point)) cloud->push_back(pcl::PointXYZ(point.x(), point.y(), point.z()));
+  }
+  if (cloud->size() < 3) {
+    *dropped += cloud->size();
+    return out;
+  }
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setInputCloud(cloud);
+  estimation.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  estimation.setKSearch(options.normal_k);
+  estimation.setViewPoint(0, 0, 0);
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute(normals);
+  out.points.reserve(cloud->size());
+  for (size_t i = 0; i < cloud->size(); ++i) {
+    const pcl::Normal& normal = normals[i];
+    Keep((*cloud)[i].getVector3fMap(), Eigen::Vector3f(normal.normal_x, normal.normal_y, normal.normal_z),
+         kinect, &out, dropped);
   }
   return out;
 }

@@ -180,33 +180,15 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
   FrameReport local_report;
   FrameReport& stats = report ? *report : local_report;
 
-  // Per Kinect, on its own thread: normals in the camera frame (oriented towards that camera), then
-  // eq. 4 into the world and the per-Kinect voxel grid. Clouds and counts are joined in Kinect order.
+  // Per Kinect: normals in the camera frame (oriented towards that camera), then eq. 4 into the
+  // world and the per-Kinect voxel grid. Clouds and counts are joined in Kinect order.
   auto start = Now();
-  struct ViewResult {
-    OrientedCloud cloud;
-    size_t valid = 0, degenerate = 0, edge = 0;
-    double normals_ms = 0, fusion_ms = 0;
-  };
-  std::vector<ViewResult> per_view(views.size());
-  ParallelFor(views.size(), threads, [&](size_t k) {
-    ViewResult& result = per_view[k];
-    auto step = Now();
-    const OrganizedView strided = Subsample(views[k], options.pixel_stride);
-    for (const auto& point : strided.points_in_camera) result.valid += std::isfinite(point.z()) ? 1 : 0;
-    result.cloud = EstimateViewNormals(strided, static_cast<int>(k), options, &result.degenerate,
-                                       &result.edge);
-    result.normals_ms = MsSince(step);
-    step = Now();
-    TransformCloud(calibration.kinects[k].world_from_kinect, &result.cloud);
-    result.cloud = VoxelDownsample(result.cloud, options.voxel_size_m);
-    result.fusion_ms = MsSince(step);
-  });
+  std::vector<KinectCloud> per_view = KinectClouds(views, calibration, options, threads);
   const double span_ms = MsSince(start);
   start = Now();
   OrientedCloud cpc;
   double normals_ms = 0, fusion_ms = 0;
-  for (ViewResult& result : per_view) {
+  for (const KinectCloud& result : per_view) {
     stats.valid_points += result.valid;
     stats.degenerate_normals += result.degenerate;
     stats.edge_normals += result.edge;

@@ -23,6 +23,32 @@ OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
                                   const ReconstructOptions& options, size_t* degenerate = nullptr,
                                   size_t* edge_fallbacks = nullptr);
 
+/// \brief EstimateViewNormals in two steps, so that the per-pixel second one can be shared among
+/// threads (reconstruct.cpp): the integral-image normal of every pixel (NaN where undefined or
+/// without a reading; integral methods only), then, for the rows [first_row, end_row), the edge
+/// fallback, the orientation and the drops. The rows' clouds joined in row order are
+/// EstimateViewNormals's cloud, and their counts add up to its counts.
+std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& view,
+                                                  const ReconstructOptions& options);
+OrientedCloud FinishViewNormals(const OrganizedView& view,
+                                const std::vector<Eigen::Vector3f>& integral_normals, int kinect,
+                                const ReconstructOptions& options, int first_row, int end_row,
+                                size_t* degenerate = nullptr, size_t* edge_fallbacks = nullptr);
+
+/// \brief One Kinect's part of a frame: its view strided by pixel_stride, EstimateViewNormals,
+/// eq. 4 into the world, VoxelDownsample; with the counts and each step's thread time.
+struct KinectCloud {
+  OrientedCloud cloud;
+  size_t valid = 0, degenerate = 0, edge = 0;  // readings; dropped normals; edge fallbacks
+  double normals_ms = 0, fusion_ms = 0;
+};
+/// \brief KinectCloud of every view (views[k]: calibration.kinects[k]'s), on `threads` threads: each
+/// view's integral-image normals, then its rows in bands (FinishViewNormals), then its fusion, as
+/// tasks that start as soon as what they need is done. The same clouds for any thread count.
+std::vector<KinectCloud> KinectClouds(const std::vector<OrganizedView>& views,
+                                      const Calibration& calibration,
+                                      const ReconstructOptions& options, int threads);
+
 /// \brief eq. 4: x_in_world = world_from_kinect * x_in_kinect (normals rotated only).
 void TransformCloud(const Rigid3& b_from_a, OrientedCloud* cloud);
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 
 #include "cpc/stages.h"
@@ -63,30 +65,66 @@ TEST(Reconstruct, OnePersonInARoomGivesExactlyOneCandidateAtItsPlace) {
   }
 }
 
-TEST(Reconstruct, TwoThreadsGiveTheSameCandidatesAndCloudAsOne) {
+// Threads share each view's rows in bands (KinectClouds): any count gives one thread's bytes.
+TEST(Reconstruct, AnyThreadCountGivesTheSameCandidatesAndCloudAsOne) {
   const Calibration calibration = ThreeKinects();
   std::vector<OrganizedView> views;
   const auto depths = Render(RoomWithPerson(Eigen::Vector2d(0.3, -0.2)), calibration);
   for (size_t k = 0; k < depths.size(); ++k) {
     views.push_back(BackProjectDepth(depths[k], calibration.kinects[k].intrinsics, 0.4, 6.0));
   }
-  FrameReport one_report, two_report;
-  OrientedCloud one_cloud, two_cloud;
+  FrameReport one_report;
+  OrientedCloud one_cloud;
   const auto one = ReconstructFrame(views, calibration, ReconstructOptions(), &one_report, &one_cloud, 1);
-  const auto two = ReconstructFrame(views, calibration, ReconstructOptions(), &two_report, &two_cloud, 2);
-  ASSERT_EQ(one.size(), two.size());
   ASSERT_FALSE(one.empty());
-  for (size_t c = 0; c < one.size(); ++c) {
-    EXPECT_EQ(one[c].cpc.points_in_world, two[c].cpc.points_in_world);
-    EXPECT_EQ(one[c].cpc.normals_in_world, two[c].cpc.normals_in_world);
-    ASSERT_EQ(one[c].views.size(), two[c].views.size());
+  for (int threads : {2, 3, 5}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    FrameReport many_report;
+    OrientedCloud many_cloud;
+    const auto many =
+        ReconstructFrame(views, calibration, ReconstructOptions(), &many_report, &many_cloud, threads);
+    ASSERT_EQ(one.size(), many.size());
+    for (size_t c = 0; c < one.size(); ++c) {
+      EXPECT_EQ(one[c].cpc.points_in_world, many[c].cpc.points_in_world);
+      EXPECT_EQ(one[c].cpc.normals_in_world, many[c].cpc.normals_in_world);
+      ASSERT_EQ(one[c].views.size(), many[c].views.size());
+    }
+    EXPECT_EQ(one_cloud.points, many_cloud.points);
+    EXPECT_EQ(one_cloud.normals, many_cloud.normals);
+    EXPECT_EQ(one_cloud.kinect, many_cloud.kinect);
+    EXPECT_EQ(one_report.valid_points, many_report.valid_points);
+    EXPECT_EQ(one_report.fused_points, many_report.fused_points);
+    EXPECT_EQ(one_report.planes_removed, many_report.planes_removed);
+    EXPECT_EQ(one_report.clusters_found, many_report.clusters_found);
+    EXPECT_EQ(one_report.edge_normals, many_report.edge_normals);
+    EXPECT_EQ(one_report.degenerate_normals, many_report.degenerate_normals);
   }
-  EXPECT_EQ(one_cloud.points, two_cloud.points);
-  EXPECT_EQ(one_cloud.kinect, two_cloud.kinect);
-  EXPECT_EQ(one_report.fused_points, two_report.fused_points);
-  EXPECT_EQ(one_report.planes_removed, two_report.planes_removed);
-  EXPECT_EQ(one_report.clusters_found, two_report.clusters_found);
-  EXPECT_EQ(one_report.edge_normals, two_report.edge_normals);
+}
+
+TEST(Reconstruct, AViewsRowsInBandsJoinToItsNormals) {
+  const Calibration calibration = ThreeKinects();
+  const auto depths = Render(RoomWithPerson(Eigen::Vector2d(-0.2, 0.4)), calibration);
+  const OrganizedView view = Subsample(
+      BackProjectDepth(depths[1], calibration.kinects[1].intrinsics, 0.4, 6.0), 2);
+  const ReconstructOptions options;
+  size_t whole_degenerate = 0, whole_edge = 0;
+  const OrientedCloud whole = EstimateViewNormals(view, 1, options, &whole_degenerate, &whole_edge);
+  ASSERT_GT(whole_edge, 0u);
+  const std::vector<Eigen::Vector3f> integral = IntegralImageNormals(view, options);
+  for (int bands : {1, 2, 7, view.height}) {
+    SCOPED_TRACE(std::to_string(bands) + " bands");
+    OrientedCloud joined;
+    size_t degenerate = 0, edge = 0;
+    for (int band = 0; band < bands; ++band) {
+      joined.Append(FinishViewNormals(view, integral, 1, options, view.height * band / bands,
+                                      view.height * (band + 1) / bands, &degenerate, &edge));
+    }
+    EXPECT_EQ(joined.points, whole.points);
+    EXPECT_EQ(joined.normals, whole.normals);
+    EXPECT_EQ(joined.kinect, whole.kinect);
+    EXPECT_EQ(degenerate, whole_degenerate);
+    EXPECT_EQ(edge, whole_edge);
+  }
 }
 
 TEST(Reconstruct, NormalsPointTowardsTheSensorThatSawThePoint) {
