@@ -17,9 +17,10 @@ double MsSince(Clock::time_point start) {
 }
 
 // Which of a frame's tasks have ended, for the tasks that wait on them. The waits spin (yielding):
-// they last a few milliseconds at most, and a sleeping thread woken by a condition variable took
-// up to 30 ms to run again on this VM. When a task throws, the waiting ones return at once
-// (ParallelFor rethrows the error and starts no further task).
+// they last a few milliseconds at most, and with a condition variable instead the two-thread
+// frame_bench frame took 45 ms instead of 26-28 on this VM (a woken thread starts late). When a
+// task throws, the waiting ones return at once (ParallelFor rethrows the error and starts no
+// further task).
 class TaskBoard {
  public:
   explicit TaskBoard(size_t views) : normals_done_(views), bands_left_(views) {}
