@@ -3,6 +3,7 @@
 #include "classify/rbf_dots.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "core/error.h"
@@ -16,29 +17,40 @@ typedef double Vec4 __attribute__((vector_size(32), aligned(8)));
 
 constexpr int kRowsPerTile = 4;
 
-// dots of the rows [first_row, first_row + 4) (x rows past `count` read as the last row and are not
-// stored) against support vector block `block`, over depth [first, first + depth).
+// dots[r · l + sv] += s_sv · x_r for every row and support vector, chunk by chunk. Within a chunk
+// a tile of 4 rows visits only the depths where one of its rows is not zero: with finite support
+// vectors a skipped product is ±0, and adding ±0 leaves a sum unchanged (none is ever −0: each
+// starts at +0, and +0 + −0 = +0), so the sums are those of every depth. A frame's descriptor rows
+// are 8-21 % non-zero (13-38 % for a tile of one candidate's 4 hypotheses). `skip_zeros` false
+// (a support vector not finite) visits every depth.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void DotsKernel(const double* packed, int l, int dimension, const double* x, int count,
-                double* dots) {
+                bool skip_zeros, double* dots) {
   constexpr int kLanes = RbfDotsMatrix::kLanes;
   constexpr int kChunk = RbfDotsMatrix::kDepthChunk;
   const int blocks = (l + kLanes - 1) / kLanes;
+  int depths[kChunk];  // the chunk's depths that the tile visits, ascending
   for (int first = 0; first < dimension; first += kChunk) {
     const int depth = std::min(kChunk, dimension - first);
-    for (int block = 0; block < blocks; ++block) {
-      const double* s = packed + (static_cast<size_t>(block) * dimension + first) * kLanes;
-      const int lanes = std::min(kLanes, l - block * kLanes);
-      for (int r0 = 0; r0 < count; r0 += kRowsPerTile) {
-        const double* row[kRowsPerTile];
-        for (int j = 0; j < kRowsPerTile; ++j)
-          row[j] = x + static_cast<size_t>(std::min(r0 + j, count - 1)) * dimension + first;
+    for (int r0 = 0; r0 < count; r0 += kRowsPerTile) {
+      // Rows past `count` repeat the last row and are not stored.
+      const double* row[kRowsPerTile];
+      for (int j = 0; j < kRowsPerTile; ++j)
+        row[j] = x + static_cast<size_t>(std::min(r0 + j, count - 1)) * dimension + first;
+      int visited = 0;
+      for (int k = 0; k < depth; ++k) {
+        if (!skip_zeros || row[0][k] != 0 || row[1][k] != 0 || row[2][k] != 0 || row[3][k] != 0)
+          depths[visited++] = k;
+      }
+      for (int block = 0; block < blocks; ++block) {
+        const double* s = packed + (static_cast<size_t>(block) * dimension + first) * kLanes;
         // Eight accumulators, named so that they stay in registers: rows 0-3 × lanes 0-3 / 4-7.
         Vec4 low0 = {}, high0 = {}, low1 = {}, high1 = {}, low2 = {}, high2 = {}, low3 = {},
              high3 = {};
-        for (int k = 0; k < depth; ++k) {
+        for (int i = 0; i < visited; ++i) {
+          const int k = depths[i];
           Vec4 s_low, s_high;
           std::memcpy(&s_low, s + static_cast<size_t>(k) * kLanes, sizeof s_low);
           std::memcpy(&s_high, s + static_cast<size_t>(k) * kLanes + 4, sizeof s_high);
@@ -55,6 +67,7 @@ void DotsKernel(const double* packed, int l, int dimension, const double* x, int
         }
         const Vec4 low[kRowsPerTile] = {low0, low1, low2, low3};
         const Vec4 high[kRowsPerTile] = {high0, high1, high2, high3};
+        const int lanes = std::min(kLanes, l - block * kLanes);
         for (int j = 0; j < kRowsPerTile && r0 + j < count; ++j) {
           double* out =
               dots + static_cast<size_t>(r0 + j) * l + static_cast<size_t>(block) * kLanes;
@@ -80,12 +93,13 @@ RbfDotsMatrix::RbfDotsMatrix(int l, int dimension)
 void RbfDotsMatrix::Set(int sv, int d, double value) {
   CYLHON_CHECK(sv >= 0 && sv < l_ && d >= 0 && d < dimension_);
   packed_[(static_cast<size_t>(sv / kLanes) * dimension_ + d) * kLanes + sv % kLanes] = value;
+  if (!std::isfinite(value)) finite_ = false;
 }
 
 void RbfDotsMatrix::Dots(const double* x, int count, double* dots) const {
   std::fill(dots, dots + static_cast<size_t>(count) * l_, 0.0);
   if (count == 0 || l_ == 0 || dimension_ == 0) return;
-  DotsKernel(packed_.data(), l_, dimension_, x, count, dots);
+  DotsKernel(packed_.data(), l_, dimension_, x, count, finite_, dots);
 }
 
 }  // namespace cylhon

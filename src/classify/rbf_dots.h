@@ -36,6 +36,7 @@ class RbfDotsMatrix {
   int l_ = 0;
   int dimension_ = 0;
   std::vector<double> packed_;  // [block][d][lane]: support vector block · kLanes + lane
+  bool finite_ = true;          // every value finite: products with a zero of x may be skipped
 };
 
 }  // namespace cylhon

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/rng.h"
@@ -112,6 +114,18 @@ TEST(RbfDots, ARowGetsTheSameBitsAloneAndInABatch) {
     EXPECT_EQ(std::memcmp(alone.data(), batch.data() + size_t(r) * l, l * sizeof(double)), 0)
         << "row " << r;
   }
+}
+
+// With a support vector not finite, inf · 0 is NaN: no depth may be skipped.
+TEST(RbfDots, ASupportVectorNotFiniteGivesNaNAsEveryProductWould) {
+  RbfDotsMatrix packed(2, 4);
+  for (int d = 0; d < 4; ++d) packed.Set(0, d, 0.5), packed.Set(1, d, 0.25);
+  packed.Set(1, 2, std::numeric_limits<double>::infinity());
+  const std::vector<double> rows = {1, 1, 0, 1};  // the infinite value meets a zero
+  std::vector<double> dots(2);
+  packed.Dots(rows.data(), 1, dots.data());
+  EXPECT_EQ(dots[0], 1.5);
+  EXPECT_TRUE(std::isnan(dots[1]));
 }
 
 TEST(RbfDots, NoRowsOrNoSupportVectorsGiveNothingToRead) {
