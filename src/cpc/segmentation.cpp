@@ -12,7 +12,6 @@
 #include <limits>
 #include <numeric>
 #include <string>
-#include <unordered_map>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -26,7 +25,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const std::vector<Eigen::Vector3f>& points, size_t stride) {
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const std::vector<Eigen::Vector3f>& points,
+                                          size_t stride) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->reserve(points.size() / stride + 1);
   for (size_t i = 0; i < points.size(); i += stride) {
@@ -74,7 +74,8 @@ std::vector<int> InliersOf(const std::vector<Eigen::Vector3f>& points, const Eig
   const float threshold = static_cast<float>(distance_m);
   std::vector<int> inliers;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (std::abs(normal.dot(points[i]) + offset) <= threshold) inliers.push_back(static_cast<int>(i));
+    if (std::abs(normal.dot(points[i]) + offset) <= threshold)
+      inliers.push_back(static_cast<int>(i));
   }
   return inliers;
 }
@@ -89,7 +90,8 @@ std::optional<PlaneFit> FitPlane(const std::vector<Eigen::Vector3f>& points, Pla
   const size_t stride = (points.size() + max_samples - 1) / max_samples;
   const auto samples = ToPcl(points, std::max<size_t>(stride, 1));
   if (samples->size() < 3) return std::nullopt;
-  // "RANSAC found no model" is an expected outcome here (no plane left), not worth PCL's stderr line.
+  // "RANSAC found no model" is an expected outcome here (no plane left), not worth PCL's stderr
+  // line.
   static const bool kQuiet = [] {
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
     return true;
@@ -137,14 +139,16 @@ namespace {
 double Percentile(std::vector<double>* values, double q) {
   if (values->empty()) return 0;
   const size_t k = static_cast<size_t>(q * static_cast<double>(values->size() - 1) + 0.5);
-  std::nth_element(values->begin(), values->begin() + static_cast<std::ptrdiff_t>(k), values->end());
+  std::nth_element(values->begin(), values->begin() + static_cast<std::ptrdiff_t>(k),
+                   values->end());
   return (*values)[k];
 }
 
 // Whether a plane found by the RANSAC loop is the room's structure (removed) or part of an object
-// (kept): with floor_and_walls, a horizontal plane is the floor only at floor height (a table top or
-// a seat is not), and a vertical plane is a wall only when its inliers span wall_min_width_m along
-// it (a fridge's or a wardrobe's front does not). `any` removes every plane (no structure test).
+// (kept): with floor_and_walls, a horizontal plane is the floor only at floor height (a table top
+// or a seat is not), and a vertical plane is a wall only when its inliers span wall_min_width_m
+// along it (a fridge's or a wardrobe's front does not). `any` removes every plane (no structure
+// test).
 bool IsStructure(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& pool,
                  const PlaneFit& fit, const ReconstructOptions& options, std::string* why) {
   if (options.plane_model == PlaneModel::kAny) return true;
@@ -159,7 +163,8 @@ bool IsStructure(const std::vector<Eigen::Vector3f>& points, const std::vector<i
   const Eigen::Vector3d along = Eigen::Vector3d::UnitZ().cross(normal).normalized();
   std::vector<double> positions;
   positions.reserve(fit.inliers.size());
-  for (int inlier : fit.inliers) positions.push_back(along.dot(points[pool[inlier]].cast<double>()));
+  for (int inlier : fit.inliers)
+    positions.push_back(along.dot(points[pool[inlier]].cast<double>()));
   const double width_m = Percentile(&positions, 0.98) - Percentile(&positions, 0.02);
   std::snprintf(text, sizeof(text), "vertical plane %.2f m wide", width_m);
   *why = text;
@@ -224,7 +229,8 @@ OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions&
 
 namespace {
 
-// Union-find with path halving; the root of a set is its smallest index.
+// Union-find with path halving; the root of a set is its smallest index (the components' order
+// does not depend on it: RadiusComponents reads them off in point order).
 int FindRoot(std::vector<int>* parent, int i) {
   while ((*parent)[i] != i) {
     (*parent)[i] = (*parent)[(*parent)[i]];
@@ -233,21 +239,13 @@ int FindRoot(std::vector<int>* parent, int i) {
   return i;
 }
 
-void Unite(std::vector<int>* parent, int a, int b) {
-  a = FindRoot(parent, a);
-  b = FindRoot(parent, b);
-  if (a == b) return;
-  if (a < b) std::swap(a, b);
-  (*parent)[a] = b;
-}
-
 // The connected components of "within `tolerance` of each other" — what
 // pcl::EuclideanClusterExtraction returns, in its order: each component's indices ascending, the
 // components in the order of their smallest index, then PCL's own sort by size (std::sort over the
 // reversed sequence; equal sizes keep the order that sort gives them). Neighbours are searched in a
 // grid of cells a little larger than the tolerance (each cell against itself and its 13 following
-// neighbours, so every pair once), so no k-d tree or octree is built; the distance test is PCL's
-// octree's (float squared norm against the squared tolerance in double).
+// neighbours, so every pair once), so no k-d tree, octree or table of cells is built; the distance
+// test is PCL's octree's (float squared norm against the squared tolerance in double).
 std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f>& points,
                                                double tolerance_m) {
   std::vector<std::vector<int>> components;
@@ -265,83 +263,90 @@ std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f
   };
   const int nx = cell_of(high.x(), low.x()) + 1, ny = cell_of(high.y(), low.y()) + 1,
             nz = cell_of(high.z(), low.z()) + 1;
-  // The points sorted by cell, so each occupied cell is one run of `sorted`; a cell's run is found
-  // in a dense table over the cells of the points' bounding box, or in a hash table when that box
-  // holds too many cells for a table.
-  const int64_t cells = int64_t(nx) * ny * nz;
-  const bool dense = cells <= 16 * int64_t(n) + (1 << 20);
+  // The points sorted by cell, so each occupied cell is one run of `sorted`.
   std::vector<std::pair<int64_t, int>> sorted(n);  // (cell, point)
   for (int i = 0; i < n; ++i) {
-    sorted[i] = {(int64_t(cell_of(points[i].z(), low.z())) * ny + cell_of(points[i].y(), low.y())) *
-                         nx + cell_of(points[i].x(), low.x()),
-                 i};
+    sorted[i] = {
+        (int64_t(cell_of(points[i].z(), low.z())) * ny + cell_of(points[i].y(), low.y())) * nx +
+            cell_of(points[i].x(), low.x()),
+        i};
   }
   std::sort(sorted.begin(), sorted.end());
-  std::vector<int> run_of_cell(dense ? size_t(cells) : 0, -1);  // first slot of the cell's run
-  std::unordered_map<int64_t, int> run_of_sparse_cell;
-  for (int slot = 0; slot < n; ++slot) {
-    if (slot > 0 && sorted[slot].first == sorted[slot - 1].first) continue;
-    if (dense) {
-      run_of_cell[size_t(sorted[slot].first)] = slot;
-    } else {
-      run_of_sparse_cell.emplace(sorted[slot].first, slot);
-    }
-  }
-  const auto run_of = [&](int64_t cell) {
-    if (dense) return run_of_cell[size_t(cell)];
-    const auto found = run_of_sparse_cell.find(cell);
-    return found == run_of_sparse_cell.end() ? -1 : found->second;
-  };
 
   // Every pair within the tolerance, visited once: within a cell, and between a cell and its 13
-  // neighbours that follow it (z, then y, then x).
+  // neighbours that follow it (z, then y, then x). The sets are of slots of `sorted` (a cell's
+  // points side by side in memory); the components are then read off point by point.
+  std::vector<Eigen::Vector3f> at_slot(n);
+  std::vector<int> slot_of_point(n);
+  for (int slot = 0; slot < n; ++slot) {
+    at_slot[slot] = points[sorted[slot].second];
+    slot_of_point[sorted[slot].second] = slot;
+  }
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  const auto close = [&](int i, int j) {
-    const Eigen::Vector3f d = points[j] - points[i];
+  const auto close = [&](int a, int b) {
+    const Eigen::Vector3f d = at_slot[b] - at_slot[a];
     const float squared = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
     return squared <= squared_tolerance;
   };
+  // a's root is kept while a meets the points of a run [b, b_end): most close pairs are in one set
+  // already, and then cost one root look-up instead of two.
+  const auto unite_close = [&](int a, int b, int b_end) {
+    int root_a = FindRoot(&parent, a);
+    for (; b < b_end; ++b) {
+      if (!close(a, b)) continue;
+      const int root_b = FindRoot(&parent, b);
+      if (root_b == root_a) continue;
+      if (root_a < root_b) {
+        parent[root_b] = root_a;
+      } else {
+        parent[root_a] = root_b;
+        root_a = root_b;
+      }
+    }
+  };
+  // The 13 following neighbours of cell (x, y, z) lie in five rows of cells: (x + 1) of its own
+  // row, x − 1 .. x + 1 of the rows (y + 1, z) and (y − 1 .. y + 1, z + 1). Visiting the cells in
+  // order, each row's cells come in increasing order too, so one cursor per row walks `sorted`
+  // forward (no table over the bounding box's cells, whose look-ups missed the cache).
+  struct Row {
+    int64_t dy, dz;
+    int cursor;
+  };
+  Row rows[] = {{0, 0, 0}, {1, 0, 0}, {-1, 1, 0}, {0, 1, 0}, {1, 1, 0}};
   for (int first = 0; first < n;) {
     const int64_t cell = sorted[first].first;
     int end = first;
     while (end < n && sorted[end].first == cell) ++end;
-    for (int a = first; a < end; ++a) {
-      for (int b = a + 1; b < end; ++b) {
-        if (close(sorted[a].second, sorted[b].second)) Unite(&parent, sorted[a].second, sorted[b].second);
-      }
-    }
+    for (int a = first; a < end; ++a) unite_close(a, a + 1, end);
     const int64_t x = cell % nx, y = (cell / nx) % ny, z = cell / (int64_t(nx) * ny);
-    for (int64_t dz = 0; dz <= 1; ++dz) {
-      if (z + dz >= nz) continue;
-      for (int64_t dy = dz == 0 ? 0 : -1; dy <= 1; ++dy) {
-        if (y + dy < 0 || y + dy >= ny) continue;
-        for (int64_t dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
-          if (x + dx < 0 || x + dx >= nx) continue;
-          const int64_t other = ((z + dz) * ny + (y + dy)) * nx + (x + dx);
-          const int start = run_of(other);
-          if (start < 0) continue;
-          for (int b = start; b < n && sorted[b].first == other; ++b) {
-            for (int a = first; a < end; ++a) {
-              if (close(sorted[a].second, sorted[b].second)) Unite(&parent, sorted[a].second, sorted[b].second);
-            }
-          }
-        }
-      }
+    for (Row& row : rows) {
+      if (z + row.dz >= nz || y + row.dy < 0 || y + row.dy >= ny) continue;
+      const int64_t base = cell + row.dz * int64_t(nx) * ny + row.dy * nx;
+      const int64_t low_cell =
+          row.dy == 0 && row.dz == 0 ? base + 1 : base - std::min<int64_t>(x, 1);
+      const int64_t high_cell = base + std::min<int64_t>(nx - 1 - x, 1);
+      if (low_cell > high_cell) continue;
+      int& cursor = row.cursor;
+      while (cursor < n && sorted[cursor].first < low_cell) ++cursor;
+      int other_end = cursor;
+      while (other_end < n && sorted[other_end].first <= high_cell) ++other_end;
+      for (int a = first; a < end; ++a) unite_close(a, cursor, other_end);
     }
     first = end;
   }
   std::vector<int> component_of_root(n, -1);
   for (int i = 0; i < n; ++i) {
-    const int root = FindRoot(&parent, i);
+    const int root = FindRoot(&parent, slot_of_point[i]);
     if (component_of_root[root] < 0) {
       component_of_root[root] = static_cast<int>(components.size());
       components.emplace_back();
     }
     components[component_of_root[root]].push_back(i);
   }
-  std::sort(components.rbegin(), components.rend(),
-            [](const std::vector<int>& a, const std::vector<int>& b) { return a.size() < b.size(); });
+  std::sort(
+      components.rbegin(), components.rend(),
+      [](const std::vector<int>& a, const std::vector<int>& b) { return a.size() < b.size(); });
   return components;
 }
 
@@ -361,7 +366,8 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   std::vector<int> voxel_of_point;
   const OrientedCloud voxels =
       VoxelDownsample(cloud, options.cluster_tolerance_m / 2, &voxel_of_point);
-  const std::vector<std::vector<int>> found = RadiusComponents(voxels.points, options.cluster_tolerance_m);
+  const std::vector<std::vector<int>> found =
+      RadiusComponents(voxels.points, options.cluster_tolerance_m);
   std::vector<int> cluster_of_voxel(voxels.size(), -1);
   for (size_t c = 0; c < found.size(); ++c) {
     for (int voxel : found[c]) cluster_of_voxel[voxel] = static_cast<int>(c);
@@ -373,7 +379,8 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
       members[cluster_of_voxel[voxel]].push_back(static_cast<int>(i));
     }
   }
-  if (options.merge_stacked_clusters) members = MergeStackedClusters(points, std::move(members), options);
+  if (options.merge_stacked_clusters)
+    members = MergeStackedClusters(points, std::move(members), options);
   for (auto& indices : members) {
     const int size = static_cast<int>(indices.size());
     if (size >= options.cluster_min_points && size <= options.cluster_max_points) {
@@ -385,7 +392,8 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   return clusters;
 }
 
-Planarity PlanarityOf(const std::vector<Eigen::Vector3f>& points, const ReconstructOptions& options) {
+Planarity PlanarityOf(const std::vector<Eigen::Vector3f>& points,
+                      const ReconstructOptions& options) {
   Planarity planarity;
   if (points.size() < 3) return planarity;
   const auto fit = FitPlane(points, PlaneFamily::kAny, Eigen::Vector3d::UnitZ(), 0.0,
@@ -406,7 +414,8 @@ bool Planarity::IsPlanar(const ReconstructOptions& options) const {
 }
 
 Rigid3 EstimateFloorAlignment(const std::vector<Eigen::Vector3f>& points_in_world,
-                              const Eigen::Vector3d& up_guess, const Eigen::Vector3d& viewer_in_world,
+                              const Eigen::Vector3d& up_guess,
+                              const Eigen::Vector3d& viewer_in_world,
                               const ReconstructOptions& options) {
   // The floor may hold a small share of the points and a wrong plane misplaces everything: search
   // it harder than the planes removed later.
@@ -427,7 +436,8 @@ Rigid3 EstimateFloorAlignment(const std::vector<Eigen::Vector3f>& points_in_worl
   }
   // aligned_from_world maps the floor's normal to z and the floor to z = 0:
   // z' = n·p + d for every point p, so translation = (0, 0, d).
-  const Eigen::Quaterniond rotation = Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ());
+  const Eigen::Quaterniond rotation =
+      Eigen::Quaterniond::FromTwoVectors(normal, Eigen::Vector3d::UnitZ());
   return Rigid3(rotation, Eigen::Vector3d(0, 0, offset));
 }
 
