@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "core/error.h"
 
@@ -31,26 +32,40 @@ void DotsKernel(const double* packed, int l, int dimension, const double* x, int
   constexpr int kLanes = RbfDotsMatrix::kLanes;
   constexpr int kChunk = RbfDotsMatrix::kDepthChunk;
   const int blocks = (l + kLanes - 1) / kLanes;
-  int depths[kChunk];  // the chunk's depths that the tile visits, ascending
+  const int tiles = (count + kRowsPerTile - 1) / kRowsPerTile;
+  // Per tile, the chunk's depths it visits (ascending) and how many. A block's chunk of support
+  // vectors (8 KB) is read once from memory for all the tiles, then from the L1 cache.
+  std::vector<int> depths(static_cast<size_t>(tiles) * kChunk);
+  std::vector<int> visited(tiles);
+  std::vector<const double*> rows(static_cast<size_t>(tiles) * kRowsPerTile);
   for (int first = 0; first < dimension; first += kChunk) {
     const int depth = std::min(kChunk, dimension - first);
-    for (int r0 = 0; r0 < count; r0 += kRowsPerTile) {
+    for (int tile = 0; tile < tiles; ++tile) {
       // Rows past `count` repeat the last row and are not stored.
-      const double* row[kRowsPerTile];
-      for (int j = 0; j < kRowsPerTile; ++j)
-        row[j] = x + static_cast<size_t>(std::min(r0 + j, count - 1)) * dimension + first;
-      int visited = 0;
+      const double** row = rows.data() + static_cast<size_t>(tile) * kRowsPerTile;
+      for (int j = 0; j < kRowsPerTile; ++j) {
+        const int r = std::min(tile * kRowsPerTile + j, count - 1);
+        row[j] = x + static_cast<size_t>(r) * dimension + first;
+      }
+      int* visit = depths.data() + static_cast<size_t>(tile) * kChunk;
+      int n = 0;
       for (int k = 0; k < depth; ++k) {
         if (!skip_zeros || row[0][k] != 0 || row[1][k] != 0 || row[2][k] != 0 || row[3][k] != 0)
-          depths[visited++] = k;
+          visit[n++] = k;
       }
-      for (int block = 0; block < blocks; ++block) {
-        const double* s = packed + (static_cast<size_t>(block) * dimension + first) * kLanes;
+      visited[tile] = n;
+    }
+    for (int block = 0; block < blocks; ++block) {
+      const double* s = packed + (static_cast<size_t>(block) * dimension + first) * kLanes;
+      for (int tile = 0; tile < tiles; ++tile) {
+        const int r0 = tile * kRowsPerTile;
+        const double* const* row = rows.data() + static_cast<size_t>(tile) * kRowsPerTile;
+        const int* visit = depths.data() + static_cast<size_t>(tile) * kChunk;
         // Eight accumulators, named so that they stay in registers: rows 0-3 × lanes 0-3 / 4-7.
         Vec4 low0 = {}, high0 = {}, low1 = {}, high1 = {}, low2 = {}, high2 = {}, low3 = {},
              high3 = {};
-        for (int i = 0; i < visited; ++i) {
-          const int k = depths[i];
+        for (int i = 0; i < visited[tile]; ++i) {
+          const int k = visit[i];
           Vec4 s_low, s_high;
           std::memcpy(&s_low, s + static_cast<size_t>(k) * kLanes, sizeof s_low);
           std::memcpy(&s_high, s + static_cast<size_t>(k) * kLanes + 4, sizeof s_high);

@@ -92,9 +92,37 @@ bool EdgeNormal(const OrganizedView& view, int u, int v, int radius_px, double m
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& view,
+OrganizedView FillDropouts(const OrganizedView& view, double max_depth_change) {
+  OrganizedView out = view;
+  const auto at = [&view](int u, int v) -> const Eigen::Vector3f& {
+    return view.points_in_camera[static_cast<size_t>(v) * view.width + u];
+  };
+  // Both on one surface: the nearer's depth within max_depth_change of it (PCL's edge rule).
+  const auto fill = [max_depth_change](const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                       Eigen::Vector3f* filled) {
+    if (!IsFinite(a) || !IsFinite(b)) return false;
+    if (std::abs(a.z() - b.z()) > static_cast<float>(max_depth_change) * std::min(a.z(), b.z()))
+      return false;
+    *filled = 0.5f * (a + b);
+    return true;
+  };
+  for (int v = 0; v < view.height; ++v) {
+    for (int u = 0; u < view.width; ++u) {
+      if (IsFinite(at(u, v))) continue;
+      Eigen::Vector3f& target = out.points_in_camera[static_cast<size_t>(v) * view.width + u];
+      if (u > 0 && u + 1 < view.width && fill(at(u - 1, v), at(u + 1, v), &target)) continue;
+      if (v > 0 && v + 1 < view.height) fill(at(u, v - 1), at(u, v + 1), &target);
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& given,
                                                   const ReconstructOptions& options) {
   CYLHON_CHECK(options.normal_method != NormalMethod::kKnnPlaneFit);
+  const bool filled = options.normal_method == NormalMethod::kIntegralAverageGradientFilled;
+  const OrganizedView filled_view = filled ? FillDropouts(given, options.max_depth_change) : OrganizedView();
+  const OrganizedView& view = filled ? filled_view : given;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<Eigen::Vector3f> out(view.points_in_camera.size(), Eigen::Vector3f::Constant(nan));
   // Integral images need an organized cloud: NaN where there is no reading.

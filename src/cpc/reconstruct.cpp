@@ -67,9 +67,12 @@ const OptionsBinding<ReconstructOptions>& ReconstructOptionsBinding() {
         .Real("max_depth_m", &O::max_depth_m, 0.1, 20.0, "depth readings farther are dropped (m)")
         .Choice("normal_method", &O::normal_method,
                 {{"integral_average_gradient", NormalMethod::kIntegralAverageGradient},
+                 {"integral_average_gradient_filled", NormalMethod::kIntegralAverageGradientFilled},
                  {"integral_covariance", NormalMethod::kIntegralCovariance},
                  {"knn", NormalMethod::kKnnPlaneFit}},
-                "per-view normals: integral images (two variants) or k-nearest-neighbour plane fit")
+                "per-view normals: integral images (three variants; _filled: on the view with its "
+                "one-pixel dropouts filled for the window sums, not as points) or k-nearest-neighbour "
+                "plane fit")
         .Real("normal_smoothing_px", &O::normal_smoothing_px, 1.0, 100.0,
               "integral images: window size (pixels of the strided image)")
         .Real("max_depth_change", &O::max_depth_change, 0.001, 1.0,

@@ -20,6 +20,8 @@ namespace cylhon {
 /// \brief How per-view normals are estimated (paper §2.2: least-squares plane fit, Holz 2012).
 enum class NormalMethod {
   kIntegralAverageGradient,  // integral images on the organized view, AVERAGE_3D_GRADIENT (fast)
+  kIntegralAverageGradientFilled,  // the same on the view with its one-pixel dropouts filled
+                                   // (FillDropouts, stages.h): fewer edge fallbacks (realtime.ini)
   kIntegralCovariance,       // integral images, COVARIANCE_MATRIX (plane fit over the window)
   kKnnPlaneFit,              // k nearest neighbours, least-squares plane (pcl::NormalEstimation)
 };

@@ -30,6 +30,15 @@ OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
 /// EstimateViewNormals's cloud, and their counts add up to its counts.
 std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& view,
                                                   const ReconstructOptions& options);
+
+/// \brief The view with each one-pixel dropout filled: a pixel without a reading whose left and
+/// right neighbours (else whose upper and lower ones) both have one on the same surface (depth
+/// within max_depth_change · z, PCL's edge rule) gets their mean. Kinect v1 loses isolated pixels
+/// where another Kinect's pattern falls (the interference dropouts); a window holding one has no
+/// integral-image normal, so most points of a three-Kinect frame took the edge fallback. Only the
+/// window sums see the filled pixels (NormalMethod::kIntegralAverageGradientFilled): they are not
+/// points.
+OrganizedView FillDropouts(const OrganizedView& view, double max_depth_change);
 OrientedCloud FinishViewNormals(const OrganizedView& view,
                                 const std::vector<Eigen::Vector3f>& integral_normals, int kinect,
                                 const ReconstructOptions& options, int first_row, int end_row,
