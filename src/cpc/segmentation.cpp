@@ -247,7 +247,7 @@ int FindRoot(std::vector<int>* parent, int i) {
 // neighbours, so every pair once), so no k-d tree, octree or table of cells is built; the distance
 // test is PCL's octree's (float squared norm against the squared tolerance in double).
 std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f>& points,
-                                               double tolerance_m) {
+                                               double tolerance_m, int threads) {
   std::vector<std::vector<int>> components;
   const int n = static_cast<int>(points.size());
   if (n == 0) return components;
@@ -289,51 +289,77 @@ std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f
     const float squared = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
     return squared <= squared_tolerance;
   };
+  // The cells in `parts` runs of whole cells, one per task. A task unites the close pairs whose
+  // slots both lie in its run (so it writes only its run's part of `parent`) and keeps those that
+  // reach into a later run; these are united after all the tasks. The sets, so the components,
+  // are those of visiting every pair in order.
+  const int parts = std::max(1, std::min(threads, n / 2048));
+  std::vector<int> part_begin(parts + 1, n);
+  for (int p = 0; p < parts; ++p) {
+    int slot = static_cast<int>(int64_t(n) * p / parts);
+    while (slot > 0 && slot < n && sorted[slot].first == sorted[slot - 1].first) ++slot;
+    part_begin[p] = slot;
+  }
+  std::vector<std::vector<std::pair<int, int>>> reaching(parts);
   // a's root is kept while a meets the points of a run [b, b_end): most close pairs are in one set
   // already, and then cost one root look-up instead of two.
-  const auto unite_close = [&](int a, int b, int b_end) {
-    int root_a = FindRoot(&parent, a);
-    for (; b < b_end; ++b) {
-      if (!close(a, b)) continue;
-      const int root_b = FindRoot(&parent, b);
-      if (root_b == root_a) continue;
-      if (root_a < root_b) {
-        parent[root_b] = root_a;
-      } else {
-        parent[root_a] = root_b;
-        root_a = root_b;
+  const auto link = [&parent](int root_a, int b) {
+    const int root_b = FindRoot(&parent, b);
+    if (root_b == root_a) return root_a;
+    if (root_a < root_b) {
+      parent[root_b] = root_a;
+      return root_a;
+    }
+    parent[root_a] = root_b;
+    return root_b;
+  };
+  ParallelFor(parts, threads, [&](size_t p) {
+    const int begin = part_begin[p], part_end = part_begin[p + 1];
+    const auto unite_close = [&](int a, int b, int b_end) {
+      int root_a = FindRoot(&parent, a);
+      for (; b < b_end; ++b) {
+        if (!close(a, b)) continue;
+        if (b >= part_end) {
+          reaching[p].emplace_back(a, b);
+        } else {
+          root_a = link(root_a, b);
+        }
       }
+    };
+    // The 13 following neighbours of cell (x, y, z) lie in five rows of cells: (x + 1) of its own
+    // row, x − 1 .. x + 1 of the rows (y + 1, z) and (y − 1 .. y + 1, z + 1). Visiting the cells in
+    // order, each row's cells come in increasing order too, so one cursor per row walks `sorted`
+    // forward from the run's start (no table over the bounding box's cells, whose look-ups missed
+    // the cache).
+    struct Row {
+      int64_t dy, dz;
+      int cursor;
+    };
+    Row rows[] = {{0, 0, begin}, {1, 0, begin}, {-1, 1, begin}, {0, 1, begin}, {1, 1, begin}};
+    for (int first = begin; first < part_end;) {
+      const int64_t cell = sorted[first].first;
+      int end = first;
+      while (end < n && sorted[end].first == cell) ++end;
+      for (int a = first; a < end; ++a) unite_close(a, a + 1, end);
+      const int64_t x = cell % nx, y = (cell / nx) % ny, z = cell / (int64_t(nx) * ny);
+      for (Row& row : rows) {
+        if (z + row.dz >= nz || y + row.dy < 0 || y + row.dy >= ny) continue;
+        const int64_t base = cell + row.dz * int64_t(nx) * ny + row.dy * nx;
+        const int64_t low_cell =
+            row.dy == 0 && row.dz == 0 ? base + 1 : base - std::min<int64_t>(x, 1);
+        const int64_t high_cell = base + std::min<int64_t>(nx - 1 - x, 1);
+        if (low_cell > high_cell) continue;
+        int& cursor = row.cursor;
+        while (cursor < n && sorted[cursor].first < low_cell) ++cursor;
+        int other_end = cursor;
+        while (other_end < n && sorted[other_end].first <= high_cell) ++other_end;
+        for (int a = first; a < end; ++a) unite_close(a, cursor, other_end);
+      }
+      first = end;
     }
-  };
-  // The 13 following neighbours of cell (x, y, z) lie in five rows of cells: (x + 1) of its own
-  // row, x − 1 .. x + 1 of the rows (y + 1, z) and (y − 1 .. y + 1, z + 1). Visiting the cells in
-  // order, each row's cells come in increasing order too, so one cursor per row walks `sorted`
-  // forward (no table over the bounding box's cells, whose look-ups missed the cache).
-  struct Row {
-    int64_t dy, dz;
-    int cursor;
-  };
-  Row rows[] = {{0, 0, 0}, {1, 0, 0}, {-1, 1, 0}, {0, 1, 0}, {1, 1, 0}};
-  for (int first = 0; first < n;) {
-    const int64_t cell = sorted[first].first;
-    int end = first;
-    while (end < n && sorted[end].first == cell) ++end;
-    for (int a = first; a < end; ++a) unite_close(a, a + 1, end);
-    const int64_t x = cell % nx, y = (cell / nx) % ny, z = cell / (int64_t(nx) * ny);
-    for (Row& row : rows) {
-      if (z + row.dz >= nz || y + row.dy < 0 || y + row.dy >= ny) continue;
-      const int64_t base = cell + row.dz * int64_t(nx) * ny + row.dy * nx;
-      const int64_t low_cell =
-          row.dy == 0 && row.dz == 0 ? base + 1 : base - std::min<int64_t>(x, 1);
-      const int64_t high_cell = base + std::min<int64_t>(nx - 1 - x, 1);
-      if (low_cell > high_cell) continue;
-      int& cursor = row.cursor;
-      while (cursor < n && sorted[cursor].first < low_cell) ++cursor;
-      int other_end = cursor;
-      while (other_end < n && sorted[other_end].first <= high_cell) ++other_end;
-      for (int a = first; a < end; ++a) unite_close(a, cursor, other_end);
-    }
-    first = end;
+  });
+  for (const auto& pairs : reaching) {
+    for (const auto& [a, b] : pairs) link(FindRoot(&parent, a), b);
   }
   std::vector<int> component_of_root(n, -1);
   for (int i = 0; i < n; ++i) {
@@ -353,7 +379,7 @@ std::vector<std::vector<int>> RadiusComponents(const std::vector<Eigen::Vector3f
 }  // namespace
 
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
-                                                const ReconstructOptions& options) {
+                                                const ReconstructOptions& options, int threads) {
   std::vector<std::vector<int>> clusters;
   if (points.empty()) return clusters;
   // Dense surfaces make every radius search return many neighbours: cluster the centroids of voxels
@@ -367,7 +393,7 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   const OrientedCloud voxels =
       VoxelDownsample(cloud, options.cluster_tolerance_m / 2, &voxel_of_point);
   const std::vector<std::vector<int>> found =
-      RadiusComponents(voxels.points, options.cluster_tolerance_m);
+      RadiusComponents(voxels.points, options.cluster_tolerance_m, threads);
   std::vector<int> cluster_of_voxel(voxels.size(), -1);
   for (size_t c = 0; c < found.size(); ++c) {
     for (int voxel : found[c]) cluster_of_voxel[voxel] = static_cast<int>(c);

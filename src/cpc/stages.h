@@ -94,9 +94,9 @@ OrientedCloud RemovePlanes(const OrientedCloud& cloud, const ReconstructOptions&
 
 /// \brief Euclidean clusters (pcl::EuclideanClusterExtraction) of `points`, as index lists, largest
 /// first; with merge_stacked_clusters the stacked fragments are merged (MergeStackedClusters) before
-/// the cluster_min_points / cluster_max_points bounds apply.
+/// the cluster_min_points / cluster_max_points bounds apply. The same clusters for any `threads`.
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
-                                                const ReconstructOptions& options);
+                                                const ReconstructOptions& options, int threads = 1);
 
 /// \brief The ground-plane footprint (centroid, radius about it) and the z range of a cluster.
 struct Footprint {

@@ -172,7 +172,11 @@ TEST(EuclideanClusters, TheGridSearchGivesPclsClustersInPclsOrder) {
     options.merge_stacked_clusters = seed % 3 != 0;
     const auto expected = PclEuclideanClusters(points, options);
     ASSERT_GT(expected.size(), 8u);
-    EXPECT_EQ(EuclideanClusters(points, options), expected) << "seed " << seed;
+    // With threads, the grid's cells are split into runs, one per thread (2048 voxels or more
+    // each): the same clusters.
+    for (int threads : {1, 2, 3, 8})
+      EXPECT_EQ(EuclideanClusters(points, options, threads), expected)
+          << "seed " << seed << ", " << threads << " threads";
   }
 }
 
