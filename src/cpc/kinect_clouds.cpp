@@ -85,8 +85,10 @@ std::vector<KinectCloud> KinectClouds(const std::vector<OrganizedView>& views,
         const size_t k = task;
         const auto start = Clock::now();
         work[k].strided = Subsample(views[k], options.pixel_stride);
+        size_t valid = 0;  // counted here: neighbouring views' counters share cache lines
         for (const auto& point : work[k].strided.points_in_camera)
-          out[k].valid += std::isfinite(point.z()) ? 1 : 0;
+          valid += std::isfinite(point.z()) ? 1 : 0;
+        out[k].valid = valid;
         if (integral) {
           work[k].integral_normals = IntegralImageNormals(work[k].strided, options);
         } else {
