@@ -2,6 +2,7 @@
 // of each stage as counters; goal ≤ 100 ms per frame on one core at the default settings.
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
 #include "cpc/reconstruct.h"
 #include "cpc/stages.h"
 #include "cpc/synthetic_scene.h"
@@ -93,4 +94,4 @@ BENCHMARK(BM_ReconstructFrameKnnNormals)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

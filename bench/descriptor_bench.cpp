@@ -16,6 +16,7 @@
 #include <random>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "core/rng.h"
 #include "descriptor/descriptor.h"
 #include "descriptor/reference.h"
@@ -205,4 +206,4 @@ BENCHMARK(BM_PCL_NormalEstimation_kNN10)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "bench/bench_main.h"
 #include "cpc/reconstruct.h"
 #include "cpc/synthetic_scene.h"
 #include "detect/scan.h"
@@ -97,4 +98,4 @@ BENCHMARK(BM_ClusterDescribeOneFrame)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

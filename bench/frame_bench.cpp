@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bench/bench_main.h"
 #include "baselines/pcl_people.h"
 #include "classify/svm_model.h"
 #include "core/config.h"
@@ -224,4 +225,4 @@ BENCHMARK(BM_WholeFrameScanCrowd_2threads)->Unit(benchmark::kMillisecond)->UseRe
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

@@ -4,6 +4,7 @@
 // frames of a session: the rest body is cached), and the 640x480 view with every Kinect effect on.
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
 #include "sim/kinect_renderer.h"
 #include "sim/people.h"
 #include "sim/platform.h"
@@ -77,4 +78,4 @@ BENCHMARK(BM_RenderViewOfPerson)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 
+#include "bench/bench_main.h"
 #include "core/config.h"
 #include "sim/kinect_renderer.h"
 #include "sim/platform.h"
@@ -113,4 +114,4 @@ BENCHMARK(BM_BuildScene)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "classify/svm_model.h"
 #include "core/rng.h"
 #include "descriptor/descriptor.h"
@@ -116,4 +117,4 @@ BENCHMARK(BM_SvmMatrix)->Arg(4)->Arg(64)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace cylhon
 
-BENCHMARK_MAIN();
+CYLHON_BENCHMARK_MAIN()

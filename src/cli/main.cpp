@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "core/memory.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -159,6 +160,7 @@ int Main(int argc, char** argv) {
 }  // namespace cylhon::cli
 
 int main(int argc, char** argv) {
+  cylhon::KeepFreedMemoryForReuse();
   try {
     return cylhon::cli::Main(argc, argv);
   } catch (const cylhon::UsageError& error) {

@@ -79,7 +79,19 @@ std::vector<KinectCloud> KinectClouds(const std::vector<OrganizedView>& views,
   // fusion. A task waits only on earlier ones, which a thread has already taken, so none waits
   // forever; the tasks' results are joined in Kinect and row order whatever thread ran them.
   const size_t band_tasks = count * static_cast<size_t>(bands);
-  ParallelFor(count + band_tasks + count, threads, [&](size_t task) {
+  const size_t tasks = count + band_tasks + count;
+  // One thread takes a view's tasks one after the other instead: its buffers are then freed before
+  // the next view's are taken (the same work; fewer fresh pages, which cost here).
+  const auto list_index = [&](size_t taken) {
+    if (threads > 1) return taken;
+    const size_t per_view = static_cast<size_t>(bands) + 2;
+    const size_t k = taken / per_view, step = taken % per_view;
+    if (step == 0) return k;
+    if (step == per_view - 1) return count + band_tasks + k;
+    return count + k * bands + (step - 1);
+  };
+  ParallelFor(tasks, threads, [&](size_t taken) {
+    const size_t task = list_index(taken);
     try {
       if (task < count) {  // the view's integral-image normals (or all of its kNN normals)
         const size_t k = task;
@@ -116,8 +128,9 @@ std::vector<KinectCloud> KinectClouds(const std::vector<OrganizedView>& views,
         auto start = Clock::now();
         Work& view = work[k];
         KinectCloud& result = out[k];
+        if (bands == 1) result.cloud = std::move(view.band_clouds[0]);
         for (int band = 0; band < bands; ++band) {
-          result.cloud.Append(view.band_clouds[band]);
+          if (bands > 1) result.cloud.Append(view.band_clouds[band]);
           result.degenerate += view.band_degenerate[band];
           result.edge += view.band_edge[band];
           result.normals_ms += view.band_ms[band];

@@ -170,9 +170,11 @@ OrientedCloud FinishViewNormals(const OrganizedView& view,
   OrientedCloud out;
   const size_t first = static_cast<size_t>(first_row) * view.width;
   const size_t end = static_cast<size_t>(end_row) * view.width;
-  out.points.reserve(end - first);
-  out.normals.reserve(end - first);
-  out.kinect.reserve(end - first);
+  size_t readings = 0;
+  for (size_t i = first; i < end; ++i) readings += IsFinite(view.points_in_camera[i]);
+  out.points.reserve(readings);
+  out.normals.reserve(readings);
+  out.kinect.reserve(readings);
   const bool organized = view.width >= 3 && view.height >= 3;
   const int radius_px = std::max(1, static_cast<int>(std::lround(options.normal_smoothing_px / 3)));
   for (size_t i = first; i < end; ++i) {
