@@ -80,18 +80,7 @@ std::vector<KinectCloud> KinectClouds(const std::vector<OrganizedView>& views,
   // forever; the tasks' results are joined in Kinect and row order whatever thread ran them.
   const size_t band_tasks = count * static_cast<size_t>(bands);
   const size_t tasks = count + band_tasks + count;
-  // One thread takes a view's tasks one after the other instead: its buffers are then freed before
-  // the next view's are taken (the same work; fewer fresh pages, which cost here).
-  const auto list_index = [&](size_t taken) {
-    if (threads > 1) return taken;
-    const size_t per_view = static_cast<size_t>(bands) + 2;
-    const size_t k = taken / per_view, step = taken % per_view;
-    if (step == 0) return k;
-    if (step == per_view - 1) return count + band_tasks + k;
-    return count + k * bands + (step - 1);
-  };
-  ParallelFor(tasks, threads, [&](size_t taken) {
-    const size_t task = list_index(taken);
+  ParallelFor(tasks, threads, [&](size_t task) {
     try {
       if (task < count) {  // the view's integral-image normals (or all of its kNN normals)
         const size_t k = task;
