@@ -62,7 +62,12 @@ def headline(reports):
                             ("BM_WholeFrameCrowd_1thread", "`crowd` frame, 1 thread"),
                             ("BM_WholeFrameCrowd_2threads", "`crowd` frame, 2 threads")]:
             if name in frame:
-                lines.append(f"  - {label}: {to_ms(frame[name]):.1f} ms")
+                text = f"  - {label}: {to_ms(frame[name]):.1f} ms"
+                reference = frame.get("BM_PCLPeopleCrowd_OneView" if "Crowd" in name else
+                                      "BM_PCLPeople_OneView")
+                if reference:
+                    text += f" ({to_ms(frame[name]) / to_ms(reference):.2f}× PCL's one view)"
+                lines.append(text)
     descriptor = runs(reports.get("descriptor_bench", {}))
     if "BM_CylHON_4hyp" in descriptor:
         four = to_ms(descriptor["BM_CylHON_4hyp"])
