@@ -112,8 +112,9 @@ void RbfDotsMatrix::Set(int sv, int d, double value) {
 }
 
 void RbfDotsMatrix::Dots(const double* x, int count, double* dots) const {
+  if (count == 0 || l_ == 0) return;
   std::fill(dots, dots + static_cast<size_t>(count) * l_, 0.0);
-  if (count == 0 || l_ == 0 || dimension_ == 0) return;
+  if (dimension_ == 0) return;
   DotsKernel(packed_.data(), l_, dimension_, x, count, finite_, dots);
 }
 

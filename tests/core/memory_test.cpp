@@ -14,7 +14,9 @@ namespace cylhon {
 namespace {
 
 TEST(Memory, AFrameSizedBlockIsNotMappedAfresh) {
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator replaces glibc's malloc";
+#elif defined(__GLIBC__)
   KeepFreedMemoryForReuse();
   const size_t mapped_before = mallinfo2().hblks;
   void* block = std::malloc(4 << 20);
