@@ -54,7 +54,13 @@ double LibsvmValue(float value) {
   if (value == 0.0f) return static_cast<double>(value);  // "0" or "-0"
   const double x = std::abs(static_cast<double>(value));
   if (x >= 1e-15 && x < 1e7) {
-    int k = 7 - static_cast<int>(std::floor(std::log10(x)));
+    // floor(log10 x) is floor(e · log10 2) or one more, for x = m · 2^e (m in [1, 2)): the
+    // exponent's bits give it without a libm call, and the loop below corrects the one.
+    uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    const int binary_exponent = static_cast<int>((bits >> 52) & 0x7FF) - 1023;
+    const int decimal_floor = (binary_exponent * 78913) >> 18;  // floor(e · log10 2), |e| < 60
+    int k = 7 - decimal_floor;
     for (int attempt = 0; attempt < 2 && k >= 0 && k <= 22; ++attempt) {
       const double t = x * kPowers[k];
       if (t < 1e7) {
