@@ -1,5 +1,5 @@
 // Built with -ffp-contract=off (CMakeLists.txt): a multiply and the add after it stay two roundings
-// in every clone, as in the SSE2 code the committed scores came from.
+// in every clone, as in the SSE2 default one, so the clones give the same bits.
 #include "classify/rbf_dots.h"
 
 #include <algorithm>

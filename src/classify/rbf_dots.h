@@ -23,10 +23,12 @@ class RbfDotsMatrix {
 
   /// \brief dots[r · l + sv] = Σ_d s_sv[d] · x[r · dimension + d] for r < count. The sum over d
   /// runs in chunks of kDepthChunk values: each chunk's products are added in order from zero,
-  /// without fused multiply-adds, and the chunks' sums are added in order. That is what the Eigen
-  /// product (l × dimension row-major) · (dimension × count), chunk by chunk, computed for the
-  /// committed results; here it is one pass over the packed matrix with no packing per call, in
-  /// vectors of 8 support vectors (AVX2 where the CPU has it, the same sums in SSE2 otherwise).
+  /// without fused multiply-adds, and the chunks' sums are added in order, so a row's dots have
+  /// the same bits on every CPU and in any batch. One pass over the packed matrix with no packing
+  /// per call, in vectors of 8 support vectors (AVX2 where the CPU has it, the same sums in SSE2
+  /// otherwise), skipping the depths where a tile of 4 rows is all zeros (exact: the sums do not
+  /// change). Within 1e-13 of the Eigen product it replaced, which summed a row alone (its
+  /// matrix-vector kernel) and the last few support vectors in other orders.
   void Dots(const double* x, int count, double* dots) const;
 
   static constexpr int kDepthChunk = 128;

@@ -110,8 +110,9 @@ struct SvmModel::Impl {
   // dot product per row instead of one per support vector.
   std::vector<double> linear_w;  // empty: not a linear model
   // An RBF kernel's support vectors as one dense matrix (l × the largest feature index, packed by
-  // classify/rbf_dots.h), with their squared norms and coefficients: decision = Σ coef_i exp(−γ |s_i − x|²) − rho, with
-  // |s_i − x|² = |s_i|² + |x|² − 2 s_i·x and every s_i·x of many rows one matrix product. double,
+  // classify/rbf_dots.h), with their squared norms and coefficients: decision =
+  // Σ coef_i exp(−γ |s_i − x|²) − rho, with |s_i − x|² = |s_i|² + |x|² − 2 s_i·x and every s_i·x
+  // of many rows one pass over the matrix. double,
   // not float: the support vectors are the 8-significant-digit values libsvm saved (not floats),
   // and float's 1e-7 relative rounding of s·x would move the decision value by ~1e-6, where double
   // stays within ~1e-13 of libsvm's own sum of squared differences. Empty: not an RBF model.

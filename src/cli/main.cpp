@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "cli/command.h"
-#include "core/memory.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/memory.h"
 #include "core/termination.h"
 #include "core/version.h"
 

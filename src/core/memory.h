@@ -10,8 +10,8 @@ namespace cylhon {
 /// back to the system. glibc maps every block above its mmap threshold (128 KB at start, then the
 /// largest block freed so far) and unmaps it on free, and trims the heap above 2× that; a frame's
 /// buffers (PCL's integral images, the views, the voxel tables: 1-4 MB each) were then mapped
-/// afresh each frame, and on this VM the page faults took half of a one-thread frame
-/// (cpc_bench's room frame: 136 ms with the defaults, 44 ms with this). The memory a process
+/// afresh each frame, and on this VM the page faults took two thirds of a one-thread frame
+/// (cpc_bench's room frame: 136 ms with glibc's defaults, 44 ms with this). The memory a process
 /// holds grows by at most the blocks it frees and does not reuse. No effect without glibc.
 void KeepFreedMemoryForReuse();
 

@@ -5,6 +5,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/error.h"
 #include "core/parallel.h"
 #include "cpc/stages.h"
 
@@ -117,9 +118,12 @@ std::vector<KinectCloud> KinectClouds(const std::vector<OrganizedView>& views,
         auto start = Clock::now();
         Work& view = work[k];
         KinectCloud& result = out[k];
-        if (bands == 1) result.cloud = std::move(view.band_clouds[0]);
         for (int band = 0; band < bands; ++band) {
-          if (bands > 1) result.cloud.Append(view.band_clouds[band]);
+          if (band == 0) {
+            result.cloud = std::move(view.band_clouds[0]);
+          } else {
+            result.cloud.Append(view.band_clouds[band]);
+          }
           result.degenerate += view.band_degenerate[band];
           result.edge += view.band_edge[band];
           result.normals_ms += view.band_ms[band];

@@ -166,7 +166,6 @@ OrientedCloud FinishViewNormals(const OrganizedView& view,
   CYLHON_CHECK(0 <= first_row && first_row <= end_row && end_row <= view.height);
   // Counted here and added once: threads finishing bands of one view write neighbouring counters.
   size_t dropped_here = 0, fallbacks_here = 0;
-  size_t* dropped = &dropped_here;
   OrientedCloud out;
   const size_t first = static_cast<size_t>(first_row) * view.width;
   const size_t end = static_cast<size_t>(end_row) * view.width;
@@ -181,7 +180,7 @@ OrientedCloud FinishViewNormals(const OrganizedView& view,
     const Eigen::Vector3f& point = view.points_in_camera[i];
     if (!IsFinite(point)) continue;
     if (!organized) {  // no integral image was computed: every reading is dropped
-      ++*dropped;
+      ++dropped_here;
       continue;
     }
     Eigen::Vector3f normal = integral_normals[i];
@@ -192,7 +191,7 @@ OrientedCloud FinishViewNormals(const OrganizedView& view,
       normal = fallback;
       ++fallbacks_here;
     }
-    Keep(point, normal, kinect, &out, dropped);
+    Keep(point, normal, kinect, &out, &dropped_here);
   }
   if (degenerate) *degenerate += dropped_here;
   if (edge_fallbacks) *edge_fallbacks += fallbacks_here;

@@ -221,7 +221,8 @@ std::vector<FrameCandidate> ReconstructFrame(const std::vector<OrganizedView>& v
 
   start = Now();
   // The clusters' tests (size, planarity) on `threads` threads, kept in cluster order.
-  const std::vector<std::vector<int>> clusters = EuclideanClusters(remaining.points, options, threads);
+  const std::vector<std::vector<int>> clusters =
+      EuclideanClusters(remaining.points, options, threads);
   std::vector<std::optional<FrameCandidate>> kept(clusters.size());
   ParallelFor(clusters.size(), threads, [&](size_t c) {
     const OrientedCloud cluster = remaining.Select(clusters[c]);

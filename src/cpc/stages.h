@@ -24,12 +24,16 @@ OrientedCloud EstimateViewNormals(const OrganizedView& view, int kinect,
                                   size_t* edge_fallbacks = nullptr);
 
 /// \brief EstimateViewNormals in two steps, so that the per-pixel second one can be shared among
-/// threads (reconstruct.cpp): the integral-image normal of every pixel (NaN where undefined or
+/// threads (KinectClouds): the integral-image normal of every pixel (NaN where undefined or
 /// without a reading; integral methods only), then, for the rows [first_row, end_row), the edge
 /// fallback, the orientation and the drops. The rows' clouds joined in row order are
 /// EstimateViewNormals's cloud, and their counts add up to its counts.
 std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& view,
                                                   const ReconstructOptions& options);
+OrientedCloud FinishViewNormals(const OrganizedView& view,
+                                const std::vector<Eigen::Vector3f>& integral_normals, int kinect,
+                                const ReconstructOptions& options, int first_row, int end_row,
+                                size_t* degenerate = nullptr, size_t* edge_fallbacks = nullptr);
 
 /// \brief The view with each one-pixel dropout filled: a pixel without a reading whose left and
 /// right neighbours (else whose upper and lower ones) both have one on the same surface (depth
@@ -39,10 +43,6 @@ std::vector<Eigen::Vector3f> IntegralImageNormals(const OrganizedView& view,
 /// window sums see the filled pixels (NormalMethod::kIntegralAverageGradientFilled): they are not
 /// points.
 OrganizedView FillDropouts(const OrganizedView& view, double max_depth_change);
-OrientedCloud FinishViewNormals(const OrganizedView& view,
-                                const std::vector<Eigen::Vector3f>& integral_normals, int kinect,
-                                const ReconstructOptions& options, int first_row, int end_row,
-                                size_t* degenerate = nullptr, size_t* edge_fallbacks = nullptr);
 
 /// \brief One Kinect's part of a frame: its view strided by pixel_stride, EstimateViewNormals,
 /// eq. 4 into the world, VoxelDownsample; with the counts and each step's thread time.
