@@ -149,6 +149,9 @@ if(TARGET cylhon_sim)
   # sqrt inline in the renderer's per-pixel code (nothing there reads errno; the same values).
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/kinect_renderer.cpp PROPERTIES
                               COMPILE_OPTIONS -fno-math-errno)
+  # The noise draws: the same bits in every clone (sim/kinect_noise.h); sqrt inline.
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/kinect_noise.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 endif()
 if(TARGET cylhon_calib)
   target_link_libraries(cylhon_calib PRIVATE Ceres::ceres cylhon_deps_pcl)

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "sim/kinect_noise.h"
 
 namespace cylhon {
 
@@ -68,32 +69,7 @@ RTCDevice SharedDevice() {
   return device;
 }
 
-// Counter-based randomness: one independent stream per (seed, pixel, channel), so the result does not
-// depend on the order pixels are visited in.
-uint64_t Mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-double Uniform(uint64_t seed, uint64_t pixel, uint64_t channel) {
-  const uint64_t bits = Mix(seed ^ Mix(pixel * 8 + channel));
-  return (static_cast<double>(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0);  // (0, 1)
-}
-// Box–Muller: two independent standard normal draws from one (seed, pixel, channel).
-Eigen::Vector2f GaussianPair(uint64_t seed, uint64_t pixel, uint64_t channel) {
-  const float u1 = static_cast<float>(Uniform(seed, pixel, channel));
-  const float u2 = static_cast<float>(Uniform(seed, pixel, channel + 4));
-  const float radius = std::sqrt(-2.0f * std::log(u1));
-  const float angle = 6.2831853f * u2;
-  return Eigen::Vector2f(radius * std::cos(angle), radius * std::sin(angle));
-}
-// The first draw of GaussianPair(seed, pixel, channel) alone (the same bits, without the sine).
-float Gaussian(uint64_t seed, uint64_t pixel, uint64_t channel) {
-  const float u1 = static_cast<float>(Uniform(seed, pixel, channel));
-  const float u2 = static_cast<float>(Uniform(seed, pixel, channel + 4));
-  return std::sqrt(-2.0f * std::log(u1)) * std::cos(6.2831853f * u2);
-}
+// The channels of the random draws (sim/kinect_noise.h); a Gaussian draw also uses channel + 4.
 enum Channel : uint64_t { kJitter = 0, kDisparity = 1, kInterference = 2 };
 
 // floor(x) for x in int's range without a libm call (x86-64's baseline has no rounding
@@ -261,7 +237,13 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
   alignas(64) RTCRay16 shadow{};  // zeros in the lanes never set: Embree's asserts check every lane
   alignas(64) int valid[16];
   alignas(64) int shadow_valid[16];
-  int pixel_of_lane[16];
+  alignas(64) int32_t pixel_of_lane[16];
+  alignas(64) float jitter_u[16], jitter_v[16], disparity_draw[16];
+  alignas(64) double interference_draw[16];
+  static_assert(kNoiseLanes == 16);
+  const bool jitter = options.lateral_jitter && options.lateral_sigma_px > 0;
+  const bool interference = options.interference_probability > 0 && !others.empty();
+  const bool disparity_noise = options.disparity_noise && options.disparity_sigma_px > 0;
   Eigen::Vector3f hit_of_lane[16];
   bool candidate[16];
 
@@ -272,11 +254,14 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
         const int u = tile_u + lane % kTile, v = tile_v + lane / kTile;
         valid[lane] = (u < width && v < height) ? -1 : 0;
         pixel_of_lane[lane] = valid[lane] ? v * width + u : -1;
+      }
+      if (jitter) NoiseGaussians(seed, pixel_of_lane, kJitter, jitter_u, jitter_v);
+      for (int lane = 0; lane < 16; ++lane) {
+        const int u = tile_u + lane % kTile, v = tile_v + lane / kTile;
         double pu = u, pv = v;
-        if (valid[lane] && options.lateral_jitter && options.lateral_sigma_px > 0) {
-          const Eigen::Vector2f shift = GaussianPair(seed, pixel_of_lane[lane], kJitter);
-          pu += options.lateral_sigma_px * shift.x();
-          pv += options.lateral_sigma_px * shift.y();
+        if (valid[lane] && jitter) {
+          pu += options.lateral_sigma_px * jitter_u[lane];
+          pv += options.lateral_sigma_px * jitter_v[lane];
         }
         const Eigen::Vector3f dir_in_kinect(static_cast<float>((pu - K.cx) / K.fx),
                                             static_cast<float>((pv - K.cy) / K.fy), 1.0f);
@@ -371,13 +356,15 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
       }
 
       // ---- interference, disparity noise and quantisation ----
+      if (std::none_of(candidate, candidate + 16, [](bool c) { return c; })) continue;
+      if (interference) NoiseUniforms(seed, pixel_of_lane, kInterference, interference_draw);
+      if (disparity_noise) NoiseGaussians(seed, pixel_of_lane, kDisparity, disparity_draw, nullptr);
       for (int lane = 0; lane < 16; ++lane) {
         if (!candidate[lane]) continue;
         const int pixel = pixel_of_lane[lane];
         // Interference: the draw first, as the geometric test matters only for the share of pixels
         // the draw would drop (the same pixels are dropped as with the test first).
-        if (options.interference_probability > 0 && !others.empty() &&
-            Uniform(seed, pixel, kInterference) < options.interference_probability &&
+        if (interference && interference_draw[lane] < options.interference_probability &&
             SeenByAnother(hit_of_lane[lane],
                           Eigen::Vector3f(packet.hit.Ng_x[lane], packet.hit.Ng_y[lane],
                                           packet.hit.Ng_z[lane]),
@@ -386,9 +373,7 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
         }
         double z = view.true_depth_m[pixel];
         double disparity = fb / z;
-        if (options.disparity_noise && options.disparity_sigma_px > 0) {
-          disparity += options.disparity_sigma_px * Gaussian(seed, pixel, kDisparity);
-        }
+        if (disparity_noise) disparity += options.disparity_sigma_px * disparity_draw[lane];
         if (options.quantisation) {
           disparity = std::round(disparity / options.disparity_step_px) * options.disparity_step_px;
         }
