@@ -4,7 +4,8 @@
 
 // Built with -ffp-contract=off (CMakeLists.txt): every clone rounds each multiply and each add,
 // so every clone gives the same bits.
-// The vector types are passed only between inlined functions: GCC's ABI note does not apply.
+// The vector types are passed and returned only between inlined functions: GCC's ABI note does
+// not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace cylhon {
@@ -21,7 +22,8 @@ constexpr int kWidth = 8;
 
 // SplitMix64's finaliser.
 template <typename T>
-inline __attribute__((always_inline)) T Mix(T x) {
+inline __attribute__((always_inline)) T Mix(const T& value) {
+  T x = value;
   x += 0x9e3779b97f4a7c15ULL;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
@@ -29,13 +31,14 @@ inline __attribute__((always_inline)) T Mix(T x) {
 }
 
 // The exact double of v < 2^53 (x86-64 before AVX-512 has no unsigned 64-bit conversion).
-inline __attribute__((always_inline)) F64x8 ToDouble(U64x8 v) {
+inline __attribute__((always_inline)) F64x8 ToDouble(const U64x8& v) {
   const U64x8 low = (v & 0xffffffffULL) | 0x4330000000000000ULL;  // 2^52 + low
   const U64x8 high = (v >> 32) | 0x4530000000000000ULL;           // 2^84 + high·2^32
   return (reinterpret_cast<F64x8>(high) - 0x1p84) + (reinterpret_cast<F64x8>(low) - 0x1p52);
 }
 
-inline __attribute__((always_inline)) F64x8 Uniforms(uint64_t seed, U64x8 pixel, uint64_t channel) {
+inline __attribute__((always_inline)) F64x8 Uniforms(uint64_t seed, const U64x8& pixel,
+                                                     uint64_t channel) {
   const U64x8 bits = Mix(seed ^ Mix(pixel * 8 + channel));
   return (ToDouble(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0);
 }
@@ -43,7 +46,7 @@ inline __attribute__((always_inline)) F64x8 Uniforms(uint64_t seed, U64x8 pixel,
 // ln x for positive normal floats: x = m·2^e with m in [√½, √2), ln m = 2 atanh s with
 // s = (m − 1)/(m + 1), |s| < 0.172, by its series to s^15 (the next term is below 1e-13 of the
 // sum).
-inline __attribute__((always_inline)) F32x8 Log(F32x8 x) {
+inline __attribute__((always_inline)) F32x8 Log(const F32x8& x) {
   const U32x8 bits = reinterpret_cast<U32x8>(x);
   const I32x8 e = reinterpret_cast<I32x8>(bits - 0x3f3504f3u) >> 23;
   const U32x8 m_bits = bits - (reinterpret_cast<U32x8>(e) << 23);
@@ -62,7 +65,7 @@ inline __attribute__((always_inline)) F32x8 Log(F32x8 x) {
 
 // sin a and cos a for 0 ≤ a < 2^20: a = k·π/2 + r, |r| ≤ π/4 (Cody–Waite: k·π/2's first part is
 // exact), Taylor series of sin r to r^15 and cos r to r^16, then the quadrant k mod 4.
-inline __attribute__((always_inline)) void SinCos(F32x8 a, F32x8* sine, F32x8* cosine) {
+inline __attribute__((always_inline)) void SinCos(const F32x8& a, F32x8* sine, F32x8* cosine) {
   const F64x8 x = __builtin_convertvector(a, F64x8);
   constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer, kept in the low bits
   const F64x8 shifted = x * 0.63661977236758134308 + kRound;
