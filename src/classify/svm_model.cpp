@@ -412,6 +412,21 @@ void SvmModel::Save(const std::string& path) const {
   output.Commit();
 }
 
+void SvmModel::SetProbabilityModel(const PlattSigmoid& sigmoid) {
+  CYLHON_CHECK(impl_ != nullptr);
+  svm_model* model = impl_->model;
+  CYLHON_CHECK(model->nr_class == 2);
+  // libsvm's sigmoid gives P(first label) of the first label's decision value d₁: with the human
+  // first, d₁ = f and (a, b) as they are; else d₁ = −f and P(first) = 1 − P(human), which is the
+  // sigmoid of (a, −b). libsvm frees both with free().
+  if (model->probA == nullptr) model->probA = static_cast<double*>(std::malloc(sizeof(double)));
+  if (model->probB == nullptr) model->probB = static_cast<double*>(std::malloc(sizeof(double)));
+  CYLHON_CHECK(model->probA != nullptr && model->probB != nullptr);
+  model->probA[0] = sigmoid.a;
+  model->probB[0] = impl_->human_index == 0 ? sigmoid.b : -sigmoid.b;
+  model->param.probability = 1;
+}
+
 bool SvmModel::has_probability() const {
   CYLHON_CHECK(impl_ != nullptr);
   return svm_check_probability_model(impl_->model) != 0;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "classify/platt.h"
 #include "classify/svm_options.h"
 #include "io/stores.h"
 
@@ -52,6 +53,9 @@ class SvmModel {
 
   bool empty() const { return impl_ == nullptr; }
   bool has_probability() const;
+  /// \brief Replaces the probability model by `sigmoid` (P(human) of DecisionValue), stored as
+  /// libsvm's probA / probB so svm-predict -b 1 and a reloaded model give the same P(human).
+  void SetProbabilityModel(const PlattSigmoid& sigmoid);
   int support_vectors() const;
   /// \brief The largest 1-based feature index any support vector uses (0 without support vectors):
   /// descriptors of a smaller dimension cannot be what the model was trained on.

@@ -74,7 +74,12 @@ const OptionsBinding<SvmOptions>& SvmOptionsBinding() {
         .Real("gamma", &SvmOptions::gamma, 0.0, 1e6,
               "RBF gamma (used when grid_search is off); 0 means 1 / descriptor dimension")
         .Flag("probability", &SvmOptions::probability,
-              "train libsvm's probability model (-b 1); scores are P(human)")
+              "train a probability model (Platt's sigmoid); scores are P(human)")
+        .Int("probability_folds", &SvmOptions::probability_folds, 0, 100,
+             "0: libsvm's own probability model (-b 1: five extra trainings on random 4/5 "
+             "splits); k >= 2: the sigmoid fitted on held-out decision values of k "
+             "subject-grouped folds (no subject calibrates itself; k = 2 costs about a third "
+             "of libsvm's)")
         .Flag("balance_classes", &SvmOptions::balance_classes,
               "weight C per class by the inverse class frequency")
         .Flag("grid_search", &SvmOptions::grid_search,
@@ -92,6 +97,10 @@ const OptionsBinding<SvmOptions>& SvmOptionsBinding() {
         .Real("tolerance", &SvmOptions::tolerance, 1e-8, 1.0, "libsvm stopping tolerance (-e)")
         .Flag("shrinking", &SvmOptions::shrinking, "libsvm shrinking heuristics (-h)")
         .Check([](const SvmOptions& options) -> std::string {
+          if (options.probability_folds == 1) {
+            return "[svm] probability_folds: 1 is not a split (expected 0 for libsvm's own "
+                   "probability model, or k >= 2 subject-grouped folds)";
+          }
           try {
             ParseGrid(options.c_grid, "[svm] c_grid");
             ParseGrid(options.gamma_grid, "[svm] gamma_grid");

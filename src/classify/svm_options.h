@@ -17,7 +17,10 @@ struct SvmOptions {
   SvmKernel kernel = SvmKernel::kRbf;  // linear or rbf: K(x, y) = exp(-γ |x - y|²)
   double c = 1.0;                      // C, the soft-margin cost (used when grid_search is off)
   double gamma = 0.0;                  // γ of the RBF kernel; 0 means 1 / D (libsvm's default)
-  bool probability = true;             // train Platt's probability model (libsvm -b 1)
+  bool probability = true;             // train Platt's probability model
+  // 0: libsvm's own probability model (-b 1: five models on random 4/5 splits); k >= 2: Platt's
+  // sigmoid fitted on the decision values of a subject-grouped k-fold split (classify/platt.h)
+  int probability_folds = 0;
   bool balance_classes = true;         // weight C per class by the inverse class frequency
   bool grid_search = true;             // choose C (and γ) by subject-grouped cross-validation
   std::string c_grid = "log2:-1:9:2";  // C values: "log2:FROM:TO:STEP" (2^FROM..2^TO) or "a, b, c"

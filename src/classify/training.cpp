@@ -8,7 +8,9 @@
 #include <numeric>
 #include <thread>
 
+#include "classify/platt.h"
 #include "classify/subject_folds.h"
+#include "core/parallel.h"
 #include "core/error.h"
 #include "core/rng.h"
 
@@ -55,6 +57,47 @@ double DecisionF1(const std::vector<double>& values, const std::vector<int>& is_
   return denominator == 0.0 ? 0.0 : 2.0 * true_positives / denominator;
 }
 
+// Throws naming `key` when leaving out some fold leaves one class only to train on.
+void CheckEachFoldLeavesBothClasses(const std::vector<int>& fold_of,
+                                    const std::vector<int>& is_human, const std::string& key) {
+  const int folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+  for (int fold = 0; fold < folds; ++fold) {
+    int humans_outside = 0, objects_outside = 0;
+    for (size_t i = 0; i < fold_of.size(); ++i) {
+      if (fold_of[i] != fold) (is_human[i] ? humans_outside : objects_outside)++;
+    }
+    if (humans_outside == 0 || objects_outside == 0) {
+      throw Error(key + ": leaving out fold " + std::to_string(fold + 1) +
+                  " leaves one class only (expected at least 2 human and 2 object subjects)");
+    }
+  }
+}
+
+// The decision value of every rows[i] from the model trained on the other folds (fold_of[i] is its
+// fold), each fold's model trained with `params` (no probability model), folds one after another.
+std::vector<double> HeldOutDecisionValues(const DescriptorSet& set, const std::vector<size_t>& rows,
+                                          const std::vector<int>& fold_of,
+                                          const SvmTrainParams& params, uint64_t seed,
+                                          int threads = 1) {
+  const int folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+  std::vector<double> values(rows.size(), 0.0);
+  auto run_fold = [&](int fold) {
+    std::vector<size_t> train_rows, test_items;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (fold_of[i] == fold) {
+        test_items.push_back(i);
+      } else {
+        train_rows.push_back(rows[i]);
+      }
+    }
+    const SvmModel model = SvmModel::Train(set, train_rows, params, seed);
+    for (size_t i : test_items) values[i] = model.DecisionValue(set.Row(rows[i]), set.dimension);
+  };
+  ParallelFor(static_cast<size_t>(folds), threads,
+              [&](size_t fold) { run_fold(static_cast<int>(fold)); });
+  return values;
+}
+
 }  // namespace
 
 std::vector<size_t> TrainingRows(const DescriptorSet& set) {
@@ -99,16 +142,7 @@ GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>&
   }
   const std::vector<int> fold_of = SubjectGroupedFolds(groups, is_human, options.folds, seed);
   const int folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
-  for (int fold = 0; fold < folds; ++fold) {
-    int humans_outside = 0, objects_outside = 0;
-    for (size_t i = 0; i < rows.size(); ++i) {
-      if (fold_of[i] != fold) (is_human[i] ? humans_outside : objects_outside)++;
-    }
-    if (humans_outside == 0 || objects_outside == 0) {
-      throw Error("[svm] folds: leaving out fold " + std::to_string(fold + 1) +
-                  " leaves one class only (expected at least 2 human and 2 object subjects)");
-    }
-  }
+  CheckEachFoldLeavesBothClasses(fold_of, is_human, "[svm] folds");
 
   GridSearchResult result;
   result.folds = folds;
@@ -126,20 +160,8 @@ GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>&
     params.c = point->c;
     params.gamma = point->gamma;
     params.probability = false;
-    std::vector<double> held_out_values(rows.size(), 0.0);
-    for (int fold = 0; fold < folds; ++fold) {
-      std::vector<size_t> train_rows, test_items;
-      for (size_t i = 0; i < rows.size(); ++i) {
-        if (fold_of[i] == fold) {
-          test_items.push_back(i);
-        } else {
-          train_rows.push_back(rows[i]);
-        }
-      }
-      const SvmModel model = SvmModel::Train(set, train_rows, params, seed);
-      for (size_t i : test_items)
-        held_out_values[i] = model.DecisionValue(set.Row(rows[i]), set.dimension);
-    }
+    const std::vector<double> held_out_values =
+        HeldOutDecisionValues(set, rows, fold_of, params, seed);
     point->criterion = options.criterion == GridCriterion::kAuc
                            ? RankAuc(held_out_values, is_human)
                            : DecisionF1(held_out_values, is_human);
@@ -224,7 +246,31 @@ SvmModel TrainClassifier(const DescriptorSet& set, const SvmOptions& options, ui
   }
   local.c = params.c;
   local.gamma = params.gamma > 0.0 ? params.gamma : 1.0 / std::max(1, set.dimension);
+  const bool own_platt = options.probability && options.probability_folds >= 2;
+  if (own_platt) params.probability = false;
   SvmModel model = SvmModel::Train(set, rows, params, seed);
+  if (own_platt) {
+    // Platt's sigmoid on held-out decision values: each row scored by a model that never saw its
+    // subject (the final model's C and γ, fewer rows).
+    std::vector<std::string> groups;
+    std::vector<int> is_human;
+    for (size_t row : rows) {
+      groups.push_back(set.subject[row]);
+      is_human.push_back(set.label[row] == 1 ? 1 : 0);
+    }
+    if (local.subjects < 2) {
+      throw Error("[svm] probability_folds: the training data holds " +
+                  std::to_string(local.subjects) +
+                  " subject(s) (expected at least 2 for subject-grouped folds)");
+    }
+    const std::vector<int> fold_of =
+        SubjectGroupedFolds(groups, is_human, options.probability_folds, seed);
+    CheckEachFoldLeavesBothClasses(fold_of, is_human, "[svm] probability_folds");
+    local.probability_folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+    local.platt = FitPlattSigmoid(HeldOutDecisionValues(set, rows, fold_of, params, seed, threads),
+                                  is_human);
+    model.SetProbabilityModel(local.platt);
+  }
   if (summary != nullptr) *summary = local;
   return model;
 }

@@ -62,11 +62,15 @@ struct TrainSummary {
   GridSearchResult grid;  // when searched
   double c = 0.0;         // the parameters of the final model
   double gamma = 0.0;
+  int probability_folds = 0;  // folds the probability model was fitted on (0: libsvm's own, or none)
+  PlattSigmoid platt;         // that fit, when probability_folds > 0
 };
 
 /// \brief Selects TrainingRows, runs the grid search when options.grid_search is on, then trains
 /// the final model on all training rows (with the probability model when options.probability is
-/// on).
+/// on: libsvm's own, or with options.probability_folds = k >= 2 Platt's sigmoid fitted on the
+/// decision values of k subject-grouped folds, each scored by the model trained on the others with
+/// the final C and γ; those k trainings run on `threads` threads).
 SvmModel TrainClassifier(const DescriptorSet& set, const SvmOptions& options, uint64_t seed,
                          int threads = 1, TrainSummary* summary = nullptr);
 

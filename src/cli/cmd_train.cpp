@@ -92,6 +92,11 @@ int RunTrain(const CommandContext& context) {
   std::printf("model: C %.6g%s, %d support vectors%s -> %s\n", summary.c, gamma_text.c_str(),
               model.support_vectors(), model.has_probability() ? ", probability model" : "",
               model_path.c_str());
+  if (summary.probability_folds > 0) {
+    std::printf("probability model: Platt's sigmoid on %d subject-grouped folds' held-out decision "
+                "values, P(human) = 1 / (1 + exp(%.6g f + %.6g))\n",
+                summary.probability_folds, summary.platt.a, summary.platt.b);
+  }
   std::printf("descriptor layout -> %s\n", ModelLayoutPath(model_path).c_str());
   return 0;
 }

@@ -44,7 +44,8 @@ TEST(SvmOptionsBinding, ParsesAndValidatesTheSection) {
   EXPECT_TRUE(options.probability);
 
   for (const char* bad : {"[svm]\nkernel = poly\n", "[svm]\nfolds = 1\n",
-                          "[svm]\nc_grid = log2:1\n", "[svm]\ngamma_grid = a,b\n"}) {
+                          "[svm]\nc_grid = log2:1\n", "[svm]\ngamma_grid = a,b\n",
+                          "[svm]\nprobability_folds = 1\n", "[svm]\nprobability_folds = -2\n"}) {
     EXPECT_THROW(Config::FromText(bad, "svm.ini").Validate(schema), Error) << bad;
   }
   // The defaults format and parse back to themselves.

@@ -205,6 +205,69 @@ TEST(Training, SameSeedSameModel) {
   }
 }
 
+// The probability model fitted on subject-grouped folds: the final model is the one trained
+// without a probability model, and P(human) is the fitted sigmoid of its decision value, whichever
+// label libsvm saw first, before and after a save.
+TEST(Training, ProbabilityFoldsFitPlattsSigmoidOnHeldOutSubjects) {
+  const DescriptorSet humans_first = MakeProblem(8, 6, 4, "");
+  // The same rows with every object row first: libsvm then holds the object label first.
+  DescriptorSet objects_first;
+  objects_first.dimension = humans_first.dimension;
+  for (int human_pass = 0; human_pass < 2; ++human_pass) {
+    for (size_t row = 0; row < humans_first.rows(); ++row) {
+      if ((humans_first.label[row] == 1) != (human_pass == 1)) continue;
+      AddRow(&objects_first,
+             std::vector<float>(humans_first.Row(row), humans_first.Row(row) + humans_first.dimension),
+             humans_first.label[row], humans_first.subject[row], humans_first.view[row],
+             humans_first.hypothesis_deg[row], humans_first.true_front[row],
+             humans_first.frontal_deg[row], humans_first.sample_id[row], humans_first.candidate[row]);
+    }
+  }
+  const DescriptorSet test = MakeProblem(9, 3, 3, "test_");
+  const std::string folder = TempFolder("platt_folds");
+  for (const DescriptorSet* train : std::vector<const DescriptorSet*>{&humans_first, &objects_first}) {
+    SvmOptions options;
+    options.grid_search = false;
+    options.gamma = 0.5;
+    options.probability_folds = 2;
+    TrainSummary summary;
+    const SvmModel model = TrainClassifier(*train, options, 13, 2, &summary);
+    ASSERT_TRUE(model.has_probability());
+    EXPECT_EQ(summary.probability_folds, 2);
+    EXPECT_LT(summary.platt.a, 0.0) << "P(human) must rise with the decision value";
+    options.probability = false;
+    const SvmModel plain = TrainClassifier(*train, options, 13);
+    ASSERT_FALSE(plain.has_probability());
+    model.Save(folder + "/model.svm");
+    const SvmModel loaded = SvmModel::Load(folder + "/model.svm");
+    for (size_t row = 0; row < test.rows(); ++row) {
+      const double decision = model.DecisionValue(test.Row(row), test.dimension);
+      EXPECT_EQ(decision, plain.DecisionValue(test.Row(row), test.dimension));
+      const double expected =
+          std::min(std::max(summary.platt.Probability(decision), 1e-7), 1.0 - 1e-7);
+      EXPECT_NEAR(model.HumanProbability(test.Row(row), test.dimension), expected, 1e-12);
+      EXPECT_NEAR(model.LibsvmHumanProbability(test.Row(row), test.dimension), expected, 1e-12);
+      EXPECT_NEAR(loaded.HumanProbability(test.Row(row), test.dimension), expected, 1e-9);
+    }
+  }
+  std::filesystem::remove_all(folder);
+}
+
+TEST(Training, ProbabilityFoldsNeedTwoSubjects) {
+  DescriptorSet set = MakeProblem(10, 2, 3, "");
+  for (auto& subject : set.subject) subject = "everyone";
+  SvmOptions options;
+  options.grid_search = false;
+  options.probability_folds = 2;
+  try {
+    TrainClassifier(set, options, 1);
+    ADD_FAILURE() << "trained a probability model on one subject";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("[svm] probability_folds"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(Training, OneClassIsAnError) {
   DescriptorSet set = MakeProblem(5, 2, 2, "");
   for (auto& label : set.label) label = 0;
