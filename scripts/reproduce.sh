@@ -3,17 +3,19 @@
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
 #   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--results DIR]
 #                        [--models-only] [--dry-run] [--step NAME]
-# --models-only: only the shipped detectors (models/), from the train candidates already in WORK.
+# --models-only: only the shipped detectors (models/), from what WORK already holds: the train and
+# train_rooms candidates, the train_rooms and val_rooms recordings.
 # --dry-run: print the step graph (the makefile the run would use) and stop.
 # --step NAME: only that step (the graph's steps below; scripts/slurm/submit_reproduce.sh submits
 # each as a job). --results DIR: the experiments' and studies' folder (default results).
 #
 # The work is a graph of steps, run by `make -j JOBS` (GNU make only schedules: every step is this
 # script again with --step NAME):
-#   dataset-D     simulate, calibrate and reconstruct dataset D (train test_hard test_easy scenes crowd;
-#                 test_single is detected whole: not reconstructed, and its single cameras have no
-#                 calibration target to calibrate on)
-#   models        the shipped detectors, from train's candidates
+#   dataset-D     simulate, calibrate and reconstruct dataset D (train test_hard test_easy scenes crowd
+#                 train_rooms; test_single and val_rooms are searched whole: not reconstructed; the
+#                 rooms' single cameras have no calibration target to calibrate on)
+#   models        the shipped detectors: trained on train's and train_rooms' candidates, a round of
+#                 hard negatives mined in train_rooms, measured on val_rooms
 #   experiment-E  `cylhon experiment E` into results/E, once the datasets it reads exist
 #   sweep-S       the study configs/sweeps/S.ini into results/sweeps/S (no dataset of the above)
 #   readme        results/README.md, last
@@ -50,8 +52,9 @@ while [[ $# -gt 0 ]]; do
 done
 CYLHON=$BUILD/cylhon
 NPROC=$(nproc 2>/dev/null || echo 2)
-DATASETS=(train test_hard test_easy scenes crowd test_single)
-RECORDING_ONLY=(test_single)  # detected whole, never reconstructed into candidates
+DATASETS=(train test_hard test_easy scenes crowd test_single train_rooms val_rooms)
+# Detected or searched whole (detection, validation), never reconstructed into candidates.
+RECORDING_ONLY=(test_single val_rooms)
 log() { echo "[reproduce $(date +%H:%M:%S)] $*"; }
 
 stage_built() {  # a subcommand whose stage is not built exits 2 with "not built yet"
@@ -148,23 +151,34 @@ step_dataset() {
 }
 
 # ---- the shipped detectors: models/{,first_pass/}{cpc,spc}.svm.xz + .descriptors + PROVENANCE ----
-# Trained on train's candidates as soon as they exist, beside the experiments: they need nothing the
-# experiments make (C and gamma are fixed in configs/models.ini), and a failed or interrupted
-# experiment run then still leaves them (the detection experiment reads them). cpc: the complete point clouds (for recordings of several
-# Kinects); spc: the single Kinect views, the Kinects pooled (for one Kinect). Skipped when
-# MODELS/PROVENANCE records the same inputs (the train candidates' bytes, configs/models.ini, this
-# cylhon's version and commit, as reconstruct keys on); else rebuilt in WORK/shipped_models, moved into
-# MODELS with PROVENANCE last, so a present PROVENANCE means a complete set.
+# cpc: the complete point clouds (for recordings of several Kinects); spc: the single Kinect views,
+# the Kinects pooled (for one Kinect). Trained as Dalal & Triggs trained their HOG detector: a first
+# model on the rows of train (the paper's ring) and train_rooms (furnished rooms with doors, windows,
+# floor clutter, people anywhere up to 5 m, single cameras at drawn poses, IR dropouts); that model
+# searches train_rooms (cylhon mine) and every false detection becomes negative rows; the model
+# retrained on all rows ships. MINING_ROUNDS such rounds (Dalal & Triggs found more than one make
+# little difference; two rounds here moved val_rooms' AP by under 0.01, docs/real-rooms.md). Every
+# round's model is measured on val_rooms (other rooms, never trained on or mined), into PROVENANCE.
+# The linear first passes are trained on the final rows. Runs beside the experiments: they need
+# nothing it makes (C and gamma are fixed in configs/models.ini). Skipped when MODELS/PROVENANCE
+# records the same inputs (the candidates' and recordings' bytes, configs/models.ini, this cylhon's
+# version and commit); else rebuilt in WORK/shipped_models and moved into MODELS with PROVENANCE
+# last, so a present PROVENANCE means a complete set.
+MINING_ROUNDS=1
 ship_models() {
-  local candidates=$WORK/candidates/train.h5 staging=$WORK/shipped_models model views kernel key size
-  local version file stem
+  local staging=$WORK/shipped_models model views kernel key size version file stem round dataset
+  local train=$WORK/candidates/train.h5 rooms=$WORK/candidates/train_rooms.h5
+  local rooms_recording=$WORK/recordings/train_rooms val_recording=$WORK/recordings/val_rooms
   # model (path under MODELS), descriptor views, kernel: the RBF detectors and their linear first
   # passes (cylhon detect --first-pass; the detection experiment's scan-linear and scan-cascade).
   local models=("cpc cpc rbf" "spc single rbf" "first_pass/cpc cpc linear" "first_pass/spc single linear")
-  if [[ ! -f $candidates ]]; then log "models: $candidates is missing"; return 1; fi
+  for file in "$train" "$rooms" "$rooms_recording/labels.csv" "$val_recording/labels.csv"; do
+    if [[ ! -f $file ]]; then log "models: $file is missing"; return 1; fi
+  done
   version=$("$CYLHON" --version)
-  key=$({ sha256sum "$candidates" configs/models.ini | cut -d' ' -f1; echo "$version"; } |
-    sha256sum | cut -d' ' -f1)
+  key=$({ sha256sum "$train" "$rooms" configs/models.ini "$rooms_recording/recording.ini" \
+    "$rooms_recording/labels.csv" "$val_recording/recording.ini" "$val_recording/labels.csv" |
+    cut -d' ' -f1; echo "$version rounds $MINING_ROUNDS"; } | sha256sum | cut -d' ' -f1)
   local complete=1
   for entry in "${models[@]}"; do
     read -r model views kernel <<<"$entry"
@@ -174,23 +188,71 @@ ship_models() {
     log "models: $MODELS up to date"
     return 0
   fi
+  rm -rf "$staging"
   mkdir -p "$staging" "$MODELS/first_pass"
-  for views in cpc single; do
-    log "models: describe train (descriptor.views = $views)"
-    "$CYLHON" describe --quiet --config configs/models.ini --set "descriptor.views=$views" \
-      --candidates "$candidates" --out "$staging/$views.descriptors.h5"
-  done
-  # Each training is a single-threaded libsvm run: with JOBS > 1 they run side by side.
   local pids=()
-  for entry in "${models[@]}"; do
-    read -r model views kernel <<<"$entry"
-    stem=$staging/${model//\//_}
-    log "models: train $model ($kernel, descriptor.views = $views)"
-    local command=("$CYLHON" train --quiet --config configs/models.ini --set "descriptor.views=$views"
-      --set "svm.kernel=$kernel" --descriptors "$staging/$views.descriptors.h5" --out "$stem.svm")
-    run_job "$stem.train.txt" "${command[@]}"
+  for views in cpc single; do
+    for dataset in train train_rooms; do
+      log "models: describe $dataset (descriptor.views = $views)"
+      run_job /dev/null "$CYLHON" describe --quiet --config configs/models.ini \
+        --set "descriptor.views=$views" --candidates "$WORK/candidates/$dataset.h5" \
+        --out "$staging/$views.$dataset.h5"
+    done
+  done
+  [[ ${#pids[@]} -eq 0 ]] || wait_all "models: describe" "${pids[@]}"
+  # train_views VIEWS KERNEL OUT: a model on every store of VIEWS so far (train, train_rooms, the
+  # rows mined so far), its report into OUT.txt.
+  train_views() {
+    local views=$1 kernel=$2 out=$3 stores=() store
+    for store in "$staging/$views.train.h5" "$staging/$views.train_rooms.h5" \
+      "$staging/$views".mined*.h5; do
+      [[ -f $store ]] && stores+=(--descriptors "$store")
+    done
+    run_job "$out.txt" "$CYLHON" train --quiet --config configs/models.ini \
+      --set "descriptor.views=$views" --set "svm.kernel=$kernel" "${stores[@]}" --out "$out"
+  }
+  # One libsvm training (single-threaded) or one search per view: with JOBS > 1 the two views run
+  # side by side.
+  for ((round = 0; round <= MINING_ROUNDS; round++)); do
+    if [[ $round -gt 0 ]]; then
+      pids=()
+      for views in cpc single; do
+        log "models: round $round: mine train_rooms with the round $((round - 1)) $views model"
+        run_job "$staging/$views.mined$round.txt" "$CYLHON" mine --quiet --config configs/models.ini \
+          --set "descriptor.views=$views" --recording "$rooms_recording" \
+          --model "$staging/$views.round$((round - 1)).svm" --out "$staging/$views.mined$round.h5"
+      done
+      [[ ${#pids[@]} -eq 0 ]] || wait_all "models: mine" "${pids[@]}"
+    fi
+    pids=()
+    for views in cpc single; do
+      log "models: round $round: train the $views model (rbf)"
+      train_views "$views" rbf "$staging/$views.round$round.svm"
+    done
+    [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
+    pids=()
+    for views in cpc single; do
+      log "models: round $round: the $views model on val_rooms"
+      run_job "$staging/$views.round$round.validation.txt" "$CYLHON" mine --quiet \
+        --config configs/models.ini --set "descriptor.views=$views" --recording "$val_recording" \
+        --model "$staging/$views.round$round.svm" --validate-only
+    done
+    [[ ${#pids[@]} -eq 0 ]] || wait_all "models: validate" "${pids[@]}"
+  done
+  for views in cpc single; do
+    model=$([[ $views == cpc ]] && echo cpc || echo spc)
+    mv "$staging/$views.round$MINING_ROUNDS.svm" "$staging/$model.svm"
+    mv "$staging/$views.round$MINING_ROUNDS.svm.descriptors" "$staging/$model.svm.descriptors"
+    mv "$staging/$views.round$MINING_ROUNDS.svm.txt" "$staging/$model.train.txt"
+  done
+  pids=()
+  for views in cpc single; do
+    model=$([[ $views == cpc ]] && echo cpc || echo spc)
+    log "models: train first_pass/$model (linear, descriptor.views = $views)"
+    train_views "$views" linear "$staging/first_pass_$model.svm"
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
+  for model in cpc spc; do mv "$staging/first_pass_$model.svm.txt" "$staging/first_pass_$model.train.txt"; done
   # Single-threaded xz (its multi-threaded blocks are other bytes), the four side by side with JOBS > 1.
   pids=()
   for entry in "${models[@]}"; do
@@ -215,10 +277,22 @@ ship_models() {
     # results/ and models/ are this run's own outputs (other steps write them meanwhile), not source.
     echo "source = $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD -- . \
       ':(exclude)results' ':(exclude)models' 2>/dev/null || echo ' (uncommitted changes)')"
-    echo "dataset = train (configs/datasets/train.ini): $candidates, sha256 $(sha256sum "$candidates" | cut -d' ' -f1)"
+    for dataset in train train_rooms; do
+      echo "dataset = $dataset (configs/datasets/$dataset.ini): $WORK/candidates/$dataset.h5," \
+        "sha256 $(sha256sum "$WORK/candidates/$dataset.h5" | cut -d' ' -f1)"
+    done
+    echo "mined in = train_rooms (configs/datasets/train_rooms.ini), $MINING_ROUNDS round(s)"
+    echo "validated on = val_rooms (configs/datasets/val_rooms.ini): never trained on or mined"
     echo "options = configs/models.ini, sha256 $(sha256sum configs/models.ini | cut -d' ' -f1);" \
       "[descriptor] and the rest: configs/default.ini's defaults"
     grep -v '^#' configs/models.ini | grep . | sed 's/^/  /'
+    for ((round = 0; round <= MINING_ROUNDS; round++)); do
+      for views in cpc single; do
+        echo "round $round, descriptor.views = $views:"
+        [[ $round -eq 0 ]] || sed -n 's/^mined: /  mined in train_rooms: /p' "$staging/$views.mined$round.txt"
+        sed -n 's/^validation: /  val_rooms: /p' "$staging/$views.round$round.validation.txt"
+      done
+    done
     for entry in "${models[@]}"; do
       read -r model views kernel <<<"$entry"
       stem=$staging/${model//\//_}
@@ -292,7 +366,7 @@ schedule() {
   else
     echo "all: readme"
     echo "readme: models ${EXPERIMENTS[*]} ${SWEEPS[*]}"
-    echo "models: dataset-train"
+    echo "models: dataset-train dataset-train_rooms dataset-val_rooms"
     echo "experiment-table1: $PAPER_DATA"
     for step in experiment-fig11 experiment-orientation experiment-fig10 experiment-fig9; do
       echo "$step: $PAPER_DATA | experiment-table1"
