@@ -288,6 +288,13 @@ foreach(fuzz_source ${fuzz_sources})
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
 endforeach()
 
+# ---- the README's tour: its commands run as written, on tiny data in a temporary folder (the slow
+# ones in a dry-run form or listed as skipped, with the reason; scripts/readme_commands.sh) ----
+add_test(NAME ReadmeCommands.Tour
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/readme_commands.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ReadmeCommands.Tour PROPERTIES LABELS "readme;integration"
+                     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_work)
+
 # ---- benchmarks (not in a sanitizer build: timings under ASan mean nothing) ----
 if(CYLHON_SANITIZE)
   set(bench_sources "")

@@ -5,7 +5,7 @@ Usage: scripts/bench_summary.py BENCH_RESULTS_DIR > summary.md
 
 Writes markdown: the machine and the run's date, the headline ratios (each against the reference
 measured in the same run) and one table per benchmark program (wall time per iteration and every
-counter). README's performance lines are copied from its headline section.
+counter). docs/speed.md and README.md copy their figures from its headline section.
 """
 import glob
 import json

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every Google Benchmark program of a build folder (`make bench`). Each program's JSON report
 # goes to bench/results/<name>.json and scripts/bench_summary.py turns them into
-# bench/results/summary.md (the figures README's performance lines are copied from).
+# bench/results/summary.md (the figures docs/speed.md and README.md are copied from).
 # Usage: scripts/run_benchmarks.sh [BUILD] [--benchmark_filter=... or other Google Benchmark flags]
 set -euo pipefail
 repo_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -341,7 +341,7 @@ KinectView KinectRenderer::Render(const KinectPose& kinect,
       // A tile's rays are coherent: Embree's coherent packet traversal makes a `scenes` view 1.44×
       // faster (sim_bench). Its triangle test rounds t, u, v differently from the incoherent one in
       // the last bit: a ray through the shared edge of two triangles can take the other one
-      // (README, "Speed").
+      // (docs/speed.md).
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       rtcIntersect16(valid, impl_->rtc_scene, &context, &packet);
