@@ -1,7 +1,7 @@
-// The descriptor's cost on one human-like 20,000-point candidate with normals (issue 5), beside the
+// The descriptor's cost on one human-like 20,000-point candidate with normals, beside the
 // PCL global descriptors a user would otherwise pick (ESF, VFH with the given normals) and the cost
 // of the normals themselves (PCL NormalEstimation, kNN). Goal: 4 hypotheses <= 1 ms and faster than
-// ESF (issue 5); issue 18: <= 0.5 ms.
+// ESF; the real-time goal: <= 0.5 ms.
 //
 //   ninja -C build descriptor_bench && build/descriptor_bench
 #include <benchmark/benchmark.h>

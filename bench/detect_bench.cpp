@@ -2,7 +2,7 @@
 // cpc/synthetic_scene.h) at the default [scan] grid (0.1 m) and 4 hypotheses, against the cluster
 // path's describe of the same frame's candidates. The scorer is a linear model (one dot product of
 // D weights per row), i.e. the cost of a linear SVM; an RBF model costs that times its support
-// vectors per row and is not measured here. Goal (issue 17): the scan ≤ 100 ms on one core.
+// vectors per row and is not measured here. Goal: the scan ≤ 100 ms on one core.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

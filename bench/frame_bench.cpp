@@ -1,5 +1,5 @@
-// One recorded three-Kinect frame to scored, oriented people (issue 18: real time is 33 ms per
-// frame, three Kinect v1 at 30 Hz): back-projection, per-view normals, fusion (eq. 4), floor/wall
+// One recorded three-Kinect frame to scored, oriented people (the goal, real time, is 33 ms per
+// frame: three Kinect v1 at 30 Hz): back-projection, per-view normals, fusion (eq. 4), floor/wall
 // removal, clusters, the descriptor with 4 hypotheses and the shipped RBF model's scores, with the
 // wall time of each stage as counters. Beside it, in the same run, the reference: PCL's people
 // detector on ONE Kinect of the same frame (BM_PCLPeople_OneView).

@@ -1,4 +1,4 @@
-// Building one posed, dressed MakeHuman person (issue 14: goal <= 10 ms on one core) beside
+// Building one posed, dressed MakeHuman person (goal: <= 10 ms on one core) beside
 // rendering one Kinect view of it in the same run, the reference. Three costs: a new subject (morph
 // targets, joints, garment and hair fitting, pose, skinning), a new pose of a known subject (the
 // frames of a session: the rest body is cached), and the 640x480 view with every Kinect effect on.

@@ -1,9 +1,9 @@
-// RBF SVM scoring (issue 18): libsvm's sparse svm_predict_probability row by row against the dense
-// path (SvmModel::Scores: the support vectors as one matrix, the rows one matrix product), for the
-// 4 hypotheses of one candidate and for 64 rows (a frame's cells), with the shipped complete-cloud
-// detector (models/cpc.svm.xz: 679 support vectors × 2560 values, found as `cylhon detect` finds
-// it). Rows: CylHON descriptors of a human-like cloud at 64 hypotheses. BM_SvmMatrix's
-// speedup_vs_libsvm counter times both paths on the same rows in the same run.
+// RBF SVM scoring (the real-time frame's score stage): libsvm's sparse svm_predict_probability row
+// by row against the dense path (SvmModel::Scores: the support vectors as one matrix, the rows one
+// matrix product), for the 4 hypotheses of one candidate and for 64 rows (a frame's cells), with
+// the shipped complete-cloud detector (models/cpc.svm.xz: 679 support vectors × 2560 values, found
+// as `cylhon detect` finds it). Rows: CylHON descriptors of a human-like cloud at 64 hypotheses.
+// BM_SvmMatrix's speedup_vs_libsvm counter times both paths on the same rows in the same run.
 //
 //   ninja -C build svm_bench && build/svm_bench
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Metrics by pose family and visibility bin (issue 15): every experiment that reports detection
+// Metrics by pose family and visibility bin: every experiment that reports detection
 // metrics adds, for each (method, split, setting), one metrics.csv row per breakdown subset — the
 // people of one pose family or visibility bin plus ALL negatives (eval/breakdown.h) — and a compact
 // table of its main setting in table.md. The groups come from the labels.csv of the dataset's

@@ -1,4 +1,4 @@
-// `cylhon experiment detection` (issue 17, part 5): every person of whole recordings
+// `cylhon experiment detection`: every person of whole recordings
 // (<work_dir>/recordings/<dataset>: crowd, scenes), found by the dense scan, by the clusters, and
 // by PCL's people detector SC (each Kinect alone, per Kinect and their mean, as table2's
 // PCL-people-SC) and CC (the Kinects' detections merged by floor NMS, detect/detect.h), scored
@@ -217,8 +217,8 @@ const MethodResult* Find(const std::vector<MethodResult>& results, const std::st
   return nullptr;
 }
 
-// One paragraph per dataset: the best AP, F and MODA, and the issue's question (does the scan
-// beat the clusters in recall at equal precision?) from the PR curves.
+// One paragraph per dataset: the best AP, F and MODA, and the question the experiment asks (does
+// the scan beat the clusters in recall at equal precision?) from the PR curves.
 std::string Verdicts(const std::vector<MethodResult>& results, const std::string& dataset) {
   std::string text;
   const auto best = [&](const char* what, auto value) {
@@ -273,7 +273,7 @@ std::string TableMarkdown(const ExperimentSetup& setup, const std::vector<Method
                           const std::vector<std::string>& datasets) {
   const ExperimentOptions& options = setup.experiment;
   std::string text =
-      "# Detection — every person of whole recordings (issue 17)\n\n"
+      "# Detection — every person of whole recordings\n\n"
       "Detections are matched one-to-one to labels.csv's people within " +
       Fixed3(options.detection_match_radius_m) +
       " m on the floor (Hungarian: the most pairs, then the least total distance). P, R, F and "

@@ -66,7 +66,7 @@ const std::vector<ExperimentEntry>& Experiments() {
       {"fig11", "CPC vs Max-SPC vs SPC (Fig. 11, §3.2)", RunFig11},
       {"table2", "complex scenes: ours vs HOG, PCL people, ESF, VFH (Table 2, §3.3)", RunTable2},
       {"orientation", "frontal direction from 4, 8, 16 hypotheses (§3.4)", RunOrientation},
-      {"detection", "people in whole recordings: scan, clusters, PCL people SC/CC (issue 17)",
+      {"detection", "people in whole recordings: scan, clusters, PCL people SC/CC",
        RunDetection},
   };
   return entries;

@@ -28,7 +28,7 @@ struct ExperimentOptions {
   std::string orientation_hypotheses = "4,8,16";  // orientation: numbers of hypotheses tried
   std::string roc_split = "test_hard";  // the split the ROC figures show (fig9, fig10, fig11)
   bool plot = true;                     // draw roc.png with scripts/plot_roc.py (matplotlib)
-  // detection: people found in whole recordings (<work_dir>/recordings/<dataset>), issue 17
+  // detection: people found in whole recordings (<work_dir>/recordings/<dataset>)
   std::string detection_datasets = "crowd,scenes";  // comma list of recordings
   std::string detection_methods = "scan,clusters,pcl-people-sc,pcl-people-cc";  // what is compared
   std::string detection_models_dir;  // folder with cpc.svm(.xz) / spc.svm(.xz); "": the shipped

@@ -1,9 +1,10 @@
-// Table 2 (paper §3.3): the 80 complex scenes (one person + clutter) against HOG (OpenCV's people
-// detector on each Kinect's RGB crop of a candidate: HOG-SC per Kinect and their mean, HOG-CC = any
-// Kinect), PCL's people detector (Munaro et al. 2012 on each Kinect's organized cloud, detections
-// matched by floor position: PCL-people-SC / -CC) and PCL's global descriptors (ESF, VFH with the
-// same SVM protocol as ours). All score the same CPC candidates. The HOG and PCL-people thresholds
-// are chosen (max F1) on training candidates of subject-disjoint people, never on the scenes.
+// Table 2 (paper §3.3): the 80 complex scenes (1-4 people, 3-8 objects) against HOG (OpenCV's
+// people detector on each Kinect's RGB crop of a candidate: HOG-SC per Kinect and their mean,
+// HOG-CC = any Kinect), PCL's people detector (Munaro et al. 2012 on each Kinect's organized cloud,
+// detections matched by floor position: PCL-people-SC / -CC) and PCL's global descriptors (ESF, VFH
+// with the same SVM protocol as ours). All score the same CPC candidates. The HOG and PCL-people
+// thresholds are chosen (max F1) on training candidates of subject-disjoint people, never on the
+// scenes.
 #include <sys/stat.h>
 
 #include <algorithm>

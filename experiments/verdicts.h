@@ -1,4 +1,4 @@
-// Does the paper's ordering hold here? (issue 15) For each ordering the paper claims (Fig. 9 best
+// Does the paper's ordering hold here? For each ordering the paper claims (Fig. 9 best
 // radius, Fig. 10 best polyhedron, Fig. 11 CPC > Max-SPC > SPC, Table 2 ours vs HOG), the paired
 // bootstrap interval of the AUC and of the F difference (the claimed-better method minus the
 // other) on the same items, and its verdict: "holds", "reversed" or "not resolved at this size"

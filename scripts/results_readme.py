@@ -14,6 +14,15 @@ import sys
 
 EXPERIMENTS = ["table1", "fig9", "fig10", "fig11", "table2", "orientation", "detection"]
 PICTURES = ["plot.png", "roc.png", "pr.png", "sheet.png"]
+# Headings whose table.md wording is stale, corrected here: (experiment, the stale text, what is
+# true). Table 2's table.md heading (experiments/table2.cpp) still describes the scenes as one
+# person + clutter; configs/datasets/scenes.ini makes 80 rooms (one frame each) of 1-4 people
+# (the first a Sweet Home 3D figure or a MakeHuman body, 0-3 further MakeHuman people) among
+# 3-8 objects, one of them right beside the first person.
+HEADING_FIXES = [
+    ("table2", ": one person + clutter per scene)",
+     ": 80 rooms, 1–4 people among 3–8 objects each)"),
+]
 
 
 def section(results, relative):
@@ -21,6 +30,9 @@ def section(results, relative):
     with open(os.path.join(folder, "table.md"), encoding="utf-8") as handle:
         lines = handle.read().split("\n")
     title = next((line[2:] for line in lines if line.startswith("# ")), relative)
+    for name, stale, true in HEADING_FIXES:
+        if relative == name:
+            title = title.replace(stale, true)
     start = next((i for i, line in enumerate(lines) if line.startswith("# ")), -1) + 1
     paragraphs, current = [], []
     for line in lines[start:]:

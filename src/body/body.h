@@ -1,4 +1,4 @@
-// The body model (issue 14): MakeHuman 1.1's CC0 data as a parametric, posable, dressed person.
+// The body model: MakeHuman 1.1's CC0 data as a parametric, posable, dressed person.
 //
 //   auto model = body::BodyModel::Load();                  // data/makehuman, unpacked by the build
 //   body::Subject person = body::DrawSubject(seed);         // sliders + suit, shoes, hair, colours

@@ -1,4 +1,4 @@
-// The pose generator (issue 14): the families of poses a room sees, each from a few parameters,
+// The pose generator: the families of poses a room sees, each from a few parameters,
 // with joint angles kept inside anatomical limits. Poses are built in MakeHuman's rest world axes
 // (left +X, up +Y, front +Z): hip and knee flexion and trunk bending turn about X, abduction and
 // lateral bending about Z, head yaw about Y; limbs that must point somewhere (an arm up to a shelf,

@@ -1,5 +1,5 @@
-// Refinement of every Kinect's world_from_kinect from the calibration-target session (issue 4,
-// "Calibration"; paper §2.1).
+// Refinement of every Kinect's world_from_kinect from the calibration-target session
+// (paper §2.1).
 //
 // Stage A: the sphere is detected in every Kinect's frame of every position (sphere_detector.h:
 // RANSAC, then a least-squares fit on every pixel with depth residuals weighted by the Kinect's

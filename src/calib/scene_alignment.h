@@ -1,4 +1,4 @@
-// Stage B input (issue 4, "Calibration"): where the Kinects see the same surfaces of the scene.
+// Stage B input (calibration): where the Kinects see the same surfaces of the scene.
 // Each depth frame is cut into square blocks; a block whose readings lie on a plane (within their
 // noise) becomes a local plane: a point on it (at the block's mean ray), its normal (towards the
 // Kinect) and its uncertainty. Blocks do not overlap, so their residuals are independent. The plane

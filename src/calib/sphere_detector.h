@@ -1,5 +1,5 @@
-// Detection of the calibration target — a sphere of known radius — in one depth frame (issue 4,
-// "Calibration", stage A input). Pixels are back-projected with eq. 3; an optional background depth
+// Detection of the calibration target — a sphere of known radius — in one depth frame
+// (calibration, stage A input). Pixels are back-projected with eq. 3; an optional background depth
 // image (the per-pixel median over the target session, see BackgroundDepth) removes the room. A
 // RANSAC over local triples of points proposes centres of a sphere of the known radius; a
 // hypothesis is scored by its surface inliers minus the points it would hide (points inside the

@@ -1,4 +1,4 @@
-// Stage B of the calibration (issue 4, "Calibration"; optional, [calibrate] stage_b):
+// Stage B of the calibration (optional, [calibrate] stage_b):
 // point-to-plane refinement between overlapping views of the scene, after stage A. The scene's
 // local planes (scene_alignment.h) of every capture are matched projectively between every ordered
 // pair of Kinects under the current poses; the matches' point-to-plane residuals

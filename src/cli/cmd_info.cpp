@@ -37,7 +37,7 @@ std::string LabelName(int label) {
   return label == 1 ? "human" : label == 0 ? "object" : "remnant";
 }
 
-// Issue 4's measure: every labelled frame of the source recording should yield one candidate per
+// The goal: every labelled frame of the source recording should yield one candidate per
 // label matched to its subject; the frames that do not are listed (labels.csv of
 // `source_recording`).
 void PrintFrameAccounting(const CandidateSet& set) {
@@ -178,7 +178,7 @@ void InfoRecording(const std::string& dir) {
   std::map<std::string, std::map<std::string, int>> poses;  // split -> pose -> human frames
   std::map<std::string, int> makehuman;                     // split -> MakeHuman human frames
   // split -> subject frames by visible fraction (< 0.4, 0.4–0.9, >= 0.9, unmeasured), and with an
-  // object within 0.5 m (the KITTI-like difficulty of issue 15)
+  // object within 0.5 m (the benchmark's KITTI-like difficulty)
   std::map<std::string, std::array<int, 4>> visibility;
   std::map<std::string, int> crowded;
   for (const auto& label : labels) {

@@ -17,26 +17,25 @@
 namespace cylhon::cli {
 namespace {
 
-// Every subcommand of DESIGN §7, in the order a run uses them, with the issue that builds its stage.
+// Every subcommand of DESIGN §7, in the order a run uses them.
 struct Listed {
   const char* name;
   const char* summary;
-  const char* issue;
 };
 const std::vector<Listed> kListed = {
-    {"simulate", "write a simulated multi-Kinect recording (ONI + PCD, labels, calibration)", "#3"},
-    {"calibrate", "refine every Kinect's extrinsics with Ceres (calibration.yml)", "#4"},
-    {"import", "a recording folder from your own ONI/PCD captures (no labels needed)", "#17"},
-    {"reconstruct", "recording -> complete point cloud -> candidates.h5", "#4"},
-    {"describe", "candidates.h5 -> cylindrical HON descriptors (descriptors.h5)", "#5"},
-    {"train", "descriptors.h5 -> libsvm model", "#6"},
-    {"evaluate", "score descriptors with a model; print P/R/F and AUC (scores.h5)", "#6"},
-    {"mine", "hard negatives: a model's false detections in rooms -> training rows", "-"},
-    {"experiment", "run one paper table/figure (or all) into results/NAME", "#6"},
-    {"sweep", "ablations over any config key of any stage, cached per stage (results/NAME)", "#16"},
-    {"detect", "where the people are in every frame of a recording (detections.csv)", "#17"},
-    {"merge", "join shard stores into one", "#8"},
-    {"info", "summarise a recording folder or a cylhon .h5 store", "#2"},
+    {"simulate", "write a simulated multi-Kinect recording (ONI + PCD, labels, calibration)"},
+    {"calibrate", "refine every Kinect's extrinsics with Ceres (calibration.yml)"},
+    {"import", "a recording folder from your own ONI/PCD captures (no labels needed)"},
+    {"reconstruct", "recording -> complete point cloud -> candidates.h5"},
+    {"describe", "candidates.h5 -> cylindrical HON descriptors (descriptors.h5)"},
+    {"train", "descriptors.h5 -> libsvm model"},
+    {"evaluate", "score descriptors with a model; print P/R/F and AUC (scores.h5)"},
+    {"mine", "hard negatives: a model's false detections in rooms -> training rows"},
+    {"experiment", "run one paper table/figure (or all) into results/NAME"},
+    {"sweep", "ablations over any config key of any stage, cached per stage (results/NAME)"},
+    {"detect", "where the people are in every frame of a recording (detections.csv)"},
+    {"merge", "join shard stores into one"},
+    {"info", "summarise a recording folder or a cylhon .h5 store"},
 };
 
 po::options_description CommonOptions() {
@@ -63,7 +62,7 @@ void PrintToolHelp() {
   for (const auto& listed : kListed) {
     const bool built = FindCommand(listed.name) != nullptr;
     std::printf("  %-12s %s%s\n", listed.name, listed.summary,
-                built ? "" : (std::string(" [not built yet, issue ") + listed.issue + "]").c_str());
+                built ? "" : " [not built yet]");
   }
   std::printf(
       "\ncommon options: --config FILE, --set section.key=value, --seed N, --threads N, --quiet,\n"
@@ -149,8 +148,7 @@ int Main(int argc, char** argv) {
     if (first != listed.name) continue;
     const Command* command = FindCommand(listed.name);
     if (command == nullptr) {
-      throw NotBuiltError(std::string("cylhon ") + listed.name + ": this stage is not built yet (issue " +
-                          listed.issue + ")");
+      throw NotBuiltError(std::string("cylhon ") + listed.name + ": this stage is not built yet");
     }
     return RunCommand(*command, argc - 1, argv + 1);
   }

@@ -1,4 +1,4 @@
-// Negatives the dense scan meets (issue 17): the scan puts a cylinder at every floor cell, so
+// Negatives the dense scan meets: the scan puts a cylinder at every floor cell, so
 // beside each person it also scores cylinders whose axis misses the person by a few tens of
 // centimetres, and those must score low or NMS keeps a second detection next to the person
 // (five_people.pcd: one 0.43 m off a person's centre at score 0.63). For each human candidate,

@@ -2,8 +2,7 @@
 // so `cylhon detect` finds people without training first: one trained on the complete point clouds
 // of `train` for recordings of several Kinects, one trained on its single views (the Kinects
 // pooled) for recordings of one Kinect — a model of one kind scores the other kind of cloud badly
-// (issue 17: on the one-Kinect five_people.pcd the complete-cloud model scores every person below
-// 0.12).
+// (on the one-Kinect five_people.pcd the complete-cloud model scores every person below 0.12).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// `cylhon detect --preview DIR`: a picture per frame of what was found (issue 17, item 2). One PNG
+// `cylhon detect --preview DIR`: a picture per frame of what was found. One PNG
 // holds, left to right, each Kinect's RGB image (or its depth in grey when the recording has no
 // colour) at its own resolution with every detection's cylinder drawn in it, then a top view of
 // the frame's cloud after floor/wall removal with each detection's footprint and facing arrow.

@@ -107,7 +107,7 @@ using CylinderBatchScorer =
 /// \brief `scorer` called row by row (empty when `scorer` is).
 CylinderBatchScorer RowByRow(CylinderScorer scorer);
 
-/// \brief A first pass (issue 17: an RBF model with hundreds of support vectors is slow per cell):
+/// \brief A first pass (an RBF model with hundreds of support vectors is slow per cell):
 /// `cheap` scores every row, and only the rows it gives at least `min_cheap_score` go to `full`;
 /// the others score −∞ (never a detection, whatever min_score). `full_calls` (optional) counts the
 /// rows `full` scored. E.g. cheap = a linear SVM (one dot product), full = the RBF model.

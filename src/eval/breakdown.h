@@ -1,4 +1,4 @@
-// Metrics broken down by difficulty (issue 15): which people a pose family or a visibility bin
+// Metrics broken down by difficulty (labels.csv): which people a pose family or a visibility bin
 // holds. A breakdown subset is the people of one group plus ALL negatives (objects), so precision,
 // recall, F and AUC keep their meaning (recall: of these people; precision and AUC: against every
 // object the detector could confuse them with). Pure functions: no disk.

@@ -1,4 +1,4 @@
-// Detection metrics on the floor (issue 17, the `detection` experiment): per frame, detections are
+// Detection metrics on the floor (the `detection` experiment): per frame, detections are
 // matched one-to-one to the labelled people within a radius (0.3 m) by minimum-cost assignment
 // (Hungarian algorithm: the largest number of pairs within the radius, and among those the
 // smallest total floor distance), then precision, recall, F, MODA and the facing error of matched

@@ -1,5 +1,5 @@
-// Paired comparisons of two methods on the same items (issue 15: "does the paper's ordering
-// hold?"): the bootstrap interval of the difference statistic(a) − statistic(b), each replicate
+// Paired comparisons of two methods on the same items ("does the paper's ordering hold?"):
+// the bootstrap interval of the difference statistic(a) − statistic(b), each replicate
 // resampling the items once for both methods, so the interval reflects only how the methods differ
 // on the same candidates, not how the sample varies; and the verdict the interval supports.
 #pragma once

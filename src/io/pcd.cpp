@@ -3,7 +3,7 @@
 // (ascii, binary, binary_compressed) is accepted, but only after our own header check: PCL's
 // readHeader trusts what it reads (a SIZE value that is not a number leaves an uninitialised
 // offset, a POINTS line allocates POINTS x point size up front, a mangled header made it write past
-// its buffer and corrupt the heap: issue 9, pcd_header fuzz target).
+// its buffer and corrupt the heap: found by the pcd_header fuzz target).
 #include "io/pcd.h"
 
 #include <pcl/PCLPointCloud2.h>

@@ -1,4 +1,4 @@
-// The Sweet Home 3D asset library (DESIGN §4.1, issue 3 "Assets"): the furniture catalogue of the
+// The Sweet Home 3D asset library (DESIGN §4.1, "Assets"): the furniture catalogue of the
 // Debian packages sweethome3d + sweethome3d-furniture, unpacked into a cache by
 // scripts/fetch_assets.sh, parsed into AssetEntry records (30 people in 4 poses, ~890 objects) and
 // imported as Mesh in the asset frame.

@@ -1,4 +1,4 @@
-// What makes a capture hard (issue 15's labels): how much of the subject the Kinects see and how
+// What makes a capture hard (labels.csv): how much of the subject the Kinects see and how
 // near the nearest other object is. Both are measured on the planned scene, before any recording is
 // written, so every shard writes the same labels.csv:
 //   visible_fraction = Σ_kinects pixels showing the subject in the scene

@@ -1,4 +1,4 @@
-// MakeHuman people in the simulator (issue 14): subjects drawn per session from a seeded generator,
+// MakeHuman people in the simulator: subjects drawn per session from a seeded generator,
 // a pose per frame (a walking person's gait advances between frames), and the meshes that render
 // them in the asset frame (metres, z up, front +x, footprint centred on the origin, feet on z = 0),
 // with the props their pose needs: a stool under a seated person, the box a person carries.

@@ -15,7 +15,7 @@ const OptionsBinding<SweepOptions>& SweepOptionsBinding() {
   using O = SweepOptions;
   static const OptionsBinding<SweepOptions> binding = [] {
     OptionsBinding<SweepOptions> b("sweep",
-                                   "cylhon sweep: ablations over any key of any stage (issue 16)");
+                                   "cylhon sweep: ablations over any key of any stage");
     b.Lines("axis", &O::axis,
             "an axis, [train:|test:]section.key: v1, v2, ... (every dataset, or the training / the test "
             "datasets only; a value holding a comma cannot be swept)")

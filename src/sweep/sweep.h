@@ -1,4 +1,4 @@
-// `cylhon sweep` (issue 16): ablations over any config key of any stage, from a config file.
+// `cylhon sweep`: ablations over any config key of any stage, from a config file.
 //
 //   SweepPlan plan = PlanSweep(config, FullSchema());   // every axis value validated before any work
 //   SweepRuns runs = RunSweepStages(plan, run_stage, shard);  // the stage graph, cached per node

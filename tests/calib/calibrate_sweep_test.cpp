@@ -1,5 +1,5 @@
-// The issue's sweep of the number of sphere positions (issue 4, "Calibration"): under Kinect noise
-// the errors fall as positions are added, and 10 positions meet the targets.
+// The calibration's sweep of the number of sphere positions: under Kinect noise the errors fall as
+// positions are added, and 10 positions meet the targets (0.3 deg and 5 mm).
 #include <gtest/gtest.h>
 
 #include <cstdio>

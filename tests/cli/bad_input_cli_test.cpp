@@ -1,4 +1,4 @@
-// Bad input through the real CLI (issue 9): `cylhon info` on broken stores and recording folders,
+// Bad input through the real CLI: `cylhon info` on broken stores and recording folders,
 // `cylhon describe` / `reconstruct` on broken inputs, configs with unknown or out-of-range keys,
 // `cylhon evaluate` on descriptors made with other options than the model's. Each must exit 1 with one line on stderr that
 // names the bad file, and must not create its output file. Inputs are made here: a small simulated

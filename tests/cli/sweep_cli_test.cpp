@@ -1,5 +1,5 @@
 // `cylhon sweep` refuses a bad axis before any work: exit 1, one line naming the axis, nothing
-// written (issue 16). The sweep's runs: tests/integration/sweep_test.cpp.
+// written. The sweep's runs: tests/integration/sweep_test.cpp.
 #include <gtest/gtest.h>
 
 #include <filesystem>

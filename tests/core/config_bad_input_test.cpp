@@ -1,4 +1,4 @@
-// Config bad input (issue 9): unknown keys and sections, wrong types, out-of-range values and
+// Config bad input: unknown keys and sections, wrong types, out-of-range values and
 // syntax errors are refused with the file, line and key.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Numerical guards of the per-view normal estimation (issue 9): collinear neighbours, too few points
+// Numerical guards of the per-view normal estimation: collinear neighbours, too few points
 // for the estimator, views too small for integral images. Such points must be dropped and counted in
 // `degenerate` (reconstruct logs the total), never kept with a NaN or arbitrary normal.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The candidate-extraction rules between the CPC and the candidates (issue 4): which RANSAC planes are
+// The candidate-extraction rules between the CPC and the candidates: which RANSAC planes are
 // the room's structure, which clusters are one object in pieces (stacked fragments), which are planar
 // remnants, and the normals of points the integral images leave undefined (depth edges, thin parts).
 #include <gtest/gtest.h>
@@ -102,7 +102,7 @@ TEST(MergeStackedClusters, JoinsNestAndDoNotCreepOutwards) {
   EXPECT_EQ(merged[0].size(), 539u);
 }
 
-// EuclideanClusters as it was before issue 18: PCL's EuclideanClusterExtraction with an octree on
+// EuclideanClusters' former code: PCL's EuclideanClusterExtraction with an octree on
 // the half-tolerance voxels (the reference its grid search must reproduce exactly).
 std::vector<std::vector<int>> PclEuclideanClusters(const Points& points,
                                                    const ReconstructOptions& options) {

@@ -220,7 +220,7 @@ TEST(Descriptor, RotatingCloudAndHypothesisTogetherChangesNothing) {
     const Cloud cloud = RandomCloud(seed++, 3000);
     const Eigen::Vector2d axis = CylinderAxisXY(cloud.points_in_world, cloud.normals_in_world);
     const double sector_deg = 360.0 / options.azimuth_cuts;
-    // One sector (the property), several sectors, and an arbitrary angle.
+    // One sector (the property the descriptor promises), several sectors, and an arbitrary angle.
     for (double angle_deg : {sector_deg, 3 * sector_deg, -sector_deg, 23.7}) {
       SCOPED_TRACE(PolyhedronName(options.polyhedron) + " angle " + std::to_string(angle_deg));
       const Cloud rotated = RotatedAboutVertical(cloud, angle_deg, axis.x(), axis.y());

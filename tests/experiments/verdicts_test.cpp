@@ -1,4 +1,4 @@
-// The verdicts of issue 15 on hand-made scores: methods are paired by candidate (or by cluster for
+// The paired verdicts on hand-made scores: methods are paired by candidate (or by cluster for
 // single views) whatever their order; a method against itself is "not resolved" with an interval
 // that holds 0; a method better on every item "holds"; and the Table 1 tie rule picks the stated
 // value.

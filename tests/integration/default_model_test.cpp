@@ -1,4 +1,4 @@
-// `cylhon detect` without --model (issue 17, part 4): the shipped model for the recording's Kinect
+// `cylhon detect` without --model: the shipped model for the recording's Kinect
 // count — spc.svm.xz (single views) for one Kinect, cpc.svm.xz (complete clouds) for more — read
 // from $CYLHON_MODELS_DIR, compressed as models/ ships them; and the one-line error naming the
 // expected file when it is absent. The models are tiny ones trained here by cylhon train on a

@@ -1,4 +1,4 @@
-// `cylhon experiment detection` (issue 17, part 5) end to end on tiny analytic recordings
+// `cylhon experiment detection` end to end on tiny analytic recordings
 // (tests/support/synthetic_capture.h: two Kinects, crude cylinder people and boxes, labels.csv):
 // a tiny complete-cloud model trained here by cylhon train (as default_model_test does), then the
 // experiment over one recording with every method; the files exist, metrics.csv has one row per

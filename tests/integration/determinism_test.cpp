@@ -1,4 +1,4 @@
-// Determinism (issue 9): the same config and seed give identical bytes across runs and across
+// Determinism: the same config and seed give identical bytes across runs and across
 // --threads values for simulate, reconstruct and describe, through the real CLI.
 #include <gtest/gtest.h>
 

@@ -179,7 +179,7 @@ TEST(Experiments, OrientationAndFig9WriteResultsFromGeneratedCandidates) {
   for (std::string field; std::getline(fields, field, ',');) values.push_back(field);
   ASSERT_GE(values.size(), 7u);
   EXPECT_GT(std::stod(values[6]), 0.95) << row;
-  // Breakdowns (issue 15): per pose family and visibility bin, the people of the group plus every
+  // Breakdowns: per pose family and visibility bin, the people of the group plus every
   // object; counts from labels.csv (20 people, 10 walking, 10 sitting, 10 at 0.95, 10 at 0.5).
   const auto fig9 = CsvRows(dir.File("results/fig9/metrics.csv"));
   ASSERT_FALSE(fig9.empty());

@@ -1,4 +1,4 @@
-// Issue 17's "done when" on a real frame: PCL's five_people.pcd (one Kinect v1, five people seen
+// The detector's goal on a real frame: PCL's five_people.pcd (one Kinect v1, five people seen
 // from behind, two nearly touching; data/pcl/PROVENANCE.md) through `cylhon import
 // --estimate-floor` and `cylhon detect` with the shipped single-view model at the default settings
 // finds the five people within 0.3 m on the floor and nothing else within 3.5 m of the camera.

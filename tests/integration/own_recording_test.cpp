@@ -1,4 +1,4 @@
-// A user's own captures through the real CLI (issue 17): one Kinect's PCD frames with no labels.csv
+// A user's own captures through the real CLI: one Kinect's PCD frames with no labels.csv
 // -> cylhon import --estimate-floor -> reconstruct -> describe -> detect. The model is a real
 // libsvm model trained here by `cylhon train` on a tiny labelled recording of analytic scenes
 // (crude people: vertical cylinders; objects: boxes; tests/support/synthetic_capture.h), so the

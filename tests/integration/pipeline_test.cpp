@@ -51,7 +51,7 @@ TEST_F(Pipeline, RunsEndToEndAndEveryFrameYieldsItsSubject) {
   const std::string candidates = dir_->File("candidates.h5");
   Cylhon("reconstruct --quiet --recording " + recording_ + " --out " + candidates);
   const CandidateSet set = ReadCandidates(candidates);
-  // Issue 4: every labelled frame yields exactly one candidate matched to its subject (>= 98 %).
+  // The goal: every labelled frame yields exactly one candidate matched to its subject (>= 98 %).
   const auto labels = ReadLabels(recording_ + "/labels.csv");
   std::map<std::string, std::string> subject_of;
   for (const auto& label : labels) subject_of[label.SampleId()] = label.subject;

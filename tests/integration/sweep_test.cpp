@@ -1,4 +1,4 @@
-// `cylhon sweep` through the real binary on two tiny simulated datasets (issue 16's "done when"):
+// `cylhon sweep` through the real binary on two tiny simulated datasets (what a sweep must do):
 // two axes (a simulator key and a descriptor key) give one row per point; a second run computes
 // nothing; a changed descriptor axis re-describes without re-simulating; a shard killed mid-run, then
 // two shards at once (racing for the shared training nodes), then a final run equal a single run's
@@ -122,7 +122,7 @@ TEST_F(Sweep, CachesEveryNodeAndShardsEqualOneRun) {
   EXPECT_EQ(Bytes(dir_.File("sharded") + "/metrics.csv"), metrics);
 }
 
-// [sweep] methods esf and vfh (issue 16's "the baselines that apply"): PCL's global descriptors of
+// [sweep] methods esf and vfh (the baselines that apply): PCL's global descriptors of
 // the same candidates, trained and evaluated with the same [svm] and [eval], one row each per point.
 // They read no [descriptor] key, so a descriptor axis describes and trains them once.
 TEST_F(Sweep, BaselineMethodsRunPclsGlobalDescriptorsOnTheSameCandidates) {

@@ -1,4 +1,4 @@
-// Calibration YAML bad input (issue 9): a missing file or node, a matrix of the wrong shape, a pose
+// Calibration YAML bad input: a missing file or node, a matrix of the wrong shape, a pose
 // whose rotation is not orthonormal and a Kinect count that does not match the recording are each
 // refused with the file and the node.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Regression tests for what scripts/fuzz.sh found (issue 9). Each input is the fuzzer's crash input
+// Regression tests for what scripts/fuzz.sh found. Each input is the fuzzer's crash input
 // (inlined) or a minimal equivalent. Readers must throw cylhon::Error naming the file, never let a
 // library's own exception (std::out_of_range from PCL, std::length_error from OpenCV) escape.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Asset catalogue and OBJ import (DESIGN §4.1, issue 3 "Assets"). Catalogue tests need the cache of
+// Asset catalogue and OBJ import (DESIGN §4.1, "Assets"). Catalogue tests need the cache of
 // scripts/fetch_assets.sh and skip with a message without it; the OBJ import tests use a tiny
 // generated OBJ + MTL + texture.
 #include "sim/assets.h"

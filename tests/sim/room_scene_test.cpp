@@ -1,4 +1,4 @@
-// Scenes like a room (issue 15): people seated on the scene's furniture, several people in a room.
+// Scenes like a room: people seated on the scene's furniture, several people in a room.
 #include <gtest/gtest.h>
 
 #include <cmath>
