@@ -2,7 +2,8 @@
 # Submits the whole `make reproduce` pipeline to Slurm: the datasets as job arrays, then every other
 # step of scripts/reproduce.sh's graph as one job, chained with --dependency=afterok as the graph says
 # (`scripts/reproduce.sh --dry-run` prints it; this script reads it from there):
-#   for each dataset (the graph's dataset-D steps: train test_hard test_easy scenes crowd test_single;
+#   for each dataset (the graph's dataset-D steps: train test_hard test_easy scenes crowd test_single
+#   train_rooms val_rooms;
 #   the recordings detected whole get no reconstruct and merge, and the rigs of single cameras no
 #   calibrate):
 #     simulate.sbatch    --array=0-(N-1)%K   sessions of configs/datasets/<dataset>.ini -> recordings/<dataset>
@@ -100,7 +101,7 @@ if [[ $DRY_RUN == 1 ]]; then log "(dry run) scripts/fetch_assets.sh"; else scrip
 merges=()
 declare -A JOB_OF=()  # step -> its job id ("" when complete before this submission)
 # The recordings detected whole, never reconstructed (scripts/reproduce.sh's RECORDING_ONLY).
-RECORDING_ONLY=" test_single "
+RECORDING_ONLY=" test_single val_rooms "
 # Whether a dataset records the calibration sphere (rigs of single cameras do not: their
 # calibration_initial.yml is used, as scripts/reproduce.sh does).
 has_target() {
