@@ -2,20 +2,25 @@
 # The main job (`make reproduce`): from nothing to results/. Each stage is skipped when its output is
 # complete (outputs are written to temporary names and renamed, so a present file is a finished one).
 #   scripts/reproduce.sh [--build DIR] [--jobs N] [--work DIR] [--models DIR] [--results DIR]
-#                        [--models-only] [--dry-run] [--step NAME]
-# --models-only: only the shipped detectors (models/), from what WORK already holds: the train and
-# train_rooms candidates, the train_rooms and val_rooms recordings.
+#                        [--models-only] [--models-recipe train|rooms] [--dry-run] [--step NAME]
+# --models-only: only the shipped detectors (models/), from what WORK already holds (the train
+# candidates; with --models-recipe rooms also train_rooms' candidates and the train_rooms and
+# val_rooms recordings). --models-recipe: how the detectors are trained (the block "the shipped
+# detectors" below): train (the default, what ships) or rooms (hard negatives mined in furnished
+# rooms; train_rooms and val_rooms join the graph); e.g. into another folder:
+#   scripts/reproduce.sh --jobs 2 --models-only --models-recipe rooms --models cache/rooms_models
 # --dry-run: print the step graph (the makefile the run would use) and stop.
 # --step NAME: only that step (the graph's steps below; scripts/slurm/submit_reproduce.sh submits
 # each as a job). --results DIR: the experiments' and studies' folder (default results).
 #
 # The work is a graph of steps, run by `make -j JOBS` (GNU make only schedules: every step is this
 # script again with --step NAME):
-#   dataset-D     simulate, calibrate and reconstruct dataset D (train test_hard test_easy scenes crowd
-#                 train_rooms; test_single and val_rooms are searched whole: not reconstructed; the
-#                 rooms' single cameras have no calibration target to calibrate on)
-#   models        the shipped detectors: trained on train's and train_rooms' candidates, a round of
-#                 hard negatives mined in train_rooms, measured on val_rooms
+#   dataset-D     simulate, calibrate and reconstruct dataset D (train test_hard test_easy scenes crowd,
+#                 and train_rooms with --models-recipe rooms; test_single and val_rooms are searched
+#                 whole: not reconstructed; the rooms' single cameras have no calibration target to
+#                 calibrate on)
+#   models        the shipped detectors, from train's candidates (--models-recipe rooms: also
+#                 train_rooms', a round of hard negatives mined in train_rooms, measured on val_rooms)
 #   experiment-E  `cylhon experiment E` into results/E, once the datasets it reads exist
 #   sweep-S       the study configs/sweeps/S.ini into results/sweeps/S (no dataset of the above)
 #   readme        results/README.md, last
@@ -35,6 +40,7 @@ WORK=${CYLHON_WORK:-cache/work}
 MODELS=models
 RESULTS=results
 MODELS_ONLY=0
+MODELS_RECIPE=train
 STEP=
 DRY_RUN=0
 while [[ $# -gt 0 ]]; do
@@ -45,6 +51,7 @@ while [[ $# -gt 0 ]]; do
     --models) MODELS=$2; shift 2 ;;
     --results) RESULTS=$2; shift 2 ;;
     --models-only) MODELS_ONLY=1; shift ;;
+    --models-recipe) MODELS_RECIPE=$2; shift 2 ;;
     --step) STEP=$2; shift 2 ;;
     --dry-run) DRY_RUN=1; shift ;;
     *) echo "reproduce.sh: unknown argument $1" >&2; exit 2 ;;
@@ -52,7 +59,12 @@ while [[ $# -gt 0 ]]; do
 done
 CYLHON=$BUILD/cylhon
 NPROC=$(nproc 2>/dev/null || echo 2)
-DATASETS=(train test_hard test_easy scenes crowd test_single train_rooms val_rooms)
+case $MODELS_RECIPE in
+  train) ROOMS=() ;;
+  rooms) ROOMS=(train_rooms val_rooms) ;;  # the rooms the recipe trains on, mines and measures on
+  *) echo "reproduce.sh: --models-recipe $MODELS_RECIPE (expected train or rooms)" >&2; exit 2 ;;
+esac
+DATASETS=(train test_hard test_easy scenes crowd test_single "${ROOMS[@]}")
 # Detected or searched whole (detection, validation), never reconstructed into candidates.
 RECORDING_ONLY=(test_single val_rooms)
 log() { echo "[reproduce $(date +%H:%M:%S)] $*"; }
@@ -152,33 +164,44 @@ step_dataset() {
 
 # ---- the shipped detectors: models/{,first_pass/}{cpc,spc}.svm.xz + .descriptors + PROVENANCE ----
 # cpc: the complete point clouds (for recordings of several Kinects); spc: the single Kinect views,
-# the Kinects pooled (for one Kinect). Trained as Dalal & Triggs trained their HOG detector: a first
-# model on the rows of train (the paper's ring) and train_rooms (furnished rooms with doors, windows,
-# floor clutter, people anywhere up to 5 m, single cameras at drawn poses, IR dropouts); that model
-# searches train_rooms (cylhon mine) and every false detection becomes negative rows; the model
-# retrained on all rows ships. MINING_ROUNDS such rounds (Dalal & Triggs found more than one make
-# little difference; two rounds here moved val_rooms' AP by under 0.01, docs/real-rooms.md). Every
-# round's model is measured on val_rooms (other rooms, never trained on or mined), into PROVENANCE.
+# the Kinects pooled (for one Kinect). Two recipes (--models-recipe):
+#   train  (the default, what ships) the rows of train alone, libsvm's probability model.
+#   rooms  as Dalal & Triggs trained their HOG detector: a first model on the rows of train and
+#          train_rooms (furnished rooms with doors, windows, floor clutter, people anywhere up to 5 m,
+#          single cameras at drawn poses, IR dropouts); it searches train_rooms (cylhon mine), every
+#          false detection becomes negative rows, and the model retrained on all rows is the result
+#          (MINING_ROUNDS rounds: Dalal & Triggs found more than one make little difference, and
+#          two rounds here moved val_rooms' AP by under 0.01). Every round's model is measured on
+#          val_rooms (other rooms, never trained on or mined), into PROVENANCE. The probability
+#          model is fitted on 2 subject-grouped folds ([svm] probability_folds): libsvm's own costs
+#          three times as much on these 36k rows. Not what ships: docs/real-rooms.md says why.
 # The linear first passes are trained on the final rows. Runs beside the experiments: they need
-# nothing it makes (C and gamma are fixed in configs/models.ini). Skipped when MODELS/PROVENANCE
-# records the same inputs (the candidates' and recordings' bytes, configs/models.ini, this cylhon's
-# version and commit); else rebuilt in WORK/shipped_models and moved into MODELS with PROVENANCE
-# last, so a present PROVENANCE means a complete set.
+# nothing they make (C and gamma are fixed in configs/models.ini). Skipped when MODELS/PROVENANCE
+# records the same inputs (the candidates' and recordings' bytes, configs/models.ini, the recipe,
+# this cylhon's version and commit); else rebuilt in WORK/shipped_models and moved into MODELS with
+# PROVENANCE last, so a present PROVENANCE means a complete set.
 MINING_ROUNDS=1
 ship_models() {
   local staging=$WORK/shipped_models model views kernel key size version file stem round dataset
-  local train=$WORK/candidates/train.h5 rooms=$WORK/candidates/train_rooms.h5
   local rooms_recording=$WORK/recordings/train_rooms val_recording=$WORK/recordings/val_rooms
+  local stores=(train) rounds=0 recipe_sets=() inputs=()
+  if [[ $MODELS_RECIPE == rooms ]]; then
+    stores=(train train_rooms) rounds=$MINING_ROUNDS
+    recipe_sets=(--set svm.probability_folds=2 --set svm.cache_mb=6000)
+    inputs=("$rooms_recording/recording.ini" "$rooms_recording/labels.csv"
+      "$val_recording/recording.ini" "$val_recording/labels.csv")
+  fi
+  for dataset in "${stores[@]}"; do inputs=("$WORK/candidates/$dataset.h5" "${inputs[@]}"); done
   # model (path under MODELS), descriptor views, kernel: the RBF detectors and their linear first
   # passes (cylhon detect --first-pass; the detection experiment's scan-linear and scan-cascade).
   local models=("cpc cpc rbf" "spc single rbf" "first_pass/cpc cpc linear" "first_pass/spc single linear")
-  for file in "$train" "$rooms" "$rooms_recording/labels.csv" "$val_recording/labels.csv"; do
+  for file in "${inputs[@]}"; do
     if [[ ! -f $file ]]; then log "models: $file is missing"; return 1; fi
   done
   version=$("$CYLHON" --version)
-  key=$({ sha256sum "$train" "$rooms" configs/models.ini "$rooms_recording/recording.ini" \
-    "$rooms_recording/labels.csv" "$val_recording/recording.ini" "$val_recording/labels.csv" |
-    cut -d' ' -f1; echo "$version rounds $MINING_ROUNDS"; } | sha256sum | cut -d' ' -f1)
+  key=$({ sha256sum "${inputs[@]}" configs/models.ini | cut -d' ' -f1
+    echo "$version"; [[ $MODELS_RECIPE == train ]] || echo "recipe $MODELS_RECIPE, rounds $rounds"; } |
+    sha256sum | cut -d' ' -f1)
   local complete=1
   for entry in "${models[@]}"; do
     read -r model views kernel <<<"$entry"
@@ -192,7 +215,7 @@ ship_models() {
   mkdir -p "$staging" "$MODELS/first_pass"
   local pids=()
   for views in cpc single; do
-    for dataset in train train_rooms; do
+    for dataset in "${stores[@]}"; do
       log "models: describe $dataset (descriptor.views = $views)"
       run_job /dev/null "$CYLHON" describe --quiet --config configs/models.ini \
         --set "descriptor.views=$views" --candidates "$WORK/candidates/$dataset.h5" \
@@ -200,20 +223,20 @@ ship_models() {
     done
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: describe" "${pids[@]}"
-  # train_views VIEWS KERNEL OUT: a model on every store of VIEWS so far (train, train_rooms, the
+  # train_views VIEWS KERNEL OUT: a model on every store of VIEWS so far (the datasets', then the
   # rows mined so far), its report into OUT.txt.
   train_views() {
-    local views=$1 kernel=$2 out=$3 stores=() store
-    for store in "$staging/$views.train.h5" "$staging/$views.train_rooms.h5" \
-      "$staging/$views".mined*.h5; do
-      [[ -f $store ]] && stores+=(--descriptors "$store")
+    local views=$1 kernel=$2 out=$3 descriptors=() store
+    for dataset in "${stores[@]}"; do descriptors+=(--descriptors "$staging/$views.$dataset.h5"); done
+    for store in "$staging/$views".mined*.h5; do
+      [[ -f $store ]] && descriptors+=(--descriptors "$store")
     done
-    run_job "$out.txt" "$CYLHON" train --quiet --config configs/models.ini \
-      --set "descriptor.views=$views" --set "svm.kernel=$kernel" "${stores[@]}" --out "$out"
+    run_job "$out.txt" "$CYLHON" train --quiet --config configs/models.ini "${recipe_sets[@]}" \
+      --set "descriptor.views=$views" --set "svm.kernel=$kernel" "${descriptors[@]}" --out "$out"
   }
   # One libsvm training (single-threaded) or one search per view: with JOBS > 1 the two views run
   # side by side.
-  for ((round = 0; round <= MINING_ROUNDS; round++)); do
+  for ((round = 0; round <= rounds; round++)); do
     if [[ $round -gt 0 ]]; then
       pids=()
       for views in cpc single; do
@@ -226,10 +249,11 @@ ship_models() {
     fi
     pids=()
     for views in cpc single; do
-      log "models: round $round: train the $views model (rbf)"
+      log "models: $([[ $rounds -eq 0 ]] || echo "round $round: ")train the $views model (rbf)"
       train_views "$views" rbf "$staging/$views.round$round.svm"
     done
     [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
+    [[ $MODELS_RECIPE == rooms ]] || continue
     pids=()
     for views in cpc single; do
       log "models: round $round: the $views model on val_rooms"
@@ -241,9 +265,9 @@ ship_models() {
   done
   for views in cpc single; do
     model=$([[ $views == cpc ]] && echo cpc || echo spc)
-    mv "$staging/$views.round$MINING_ROUNDS.svm" "$staging/$model.svm"
-    mv "$staging/$views.round$MINING_ROUNDS.svm.descriptors" "$staging/$model.svm.descriptors"
-    mv "$staging/$views.round$MINING_ROUNDS.svm.txt" "$staging/$model.train.txt"
+    mv "$staging/$views.round$rounds.svm" "$staging/$model.svm"
+    mv "$staging/$views.round$rounds.svm.descriptors" "$staging/$model.svm.descriptors"
+    mv "$staging/$views.round$rounds.svm.txt" "$staging/$model.train.txt"
   done
   pids=()
   for views in cpc single; do
@@ -277,22 +301,27 @@ ship_models() {
     # results/ and models/ are this run's own outputs (other steps write them meanwhile), not source.
     echo "source = $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD -- . \
       ':(exclude)results' ':(exclude)models' 2>/dev/null || echo ' (uncommitted changes)')"
-    for dataset in train train_rooms; do
+    for dataset in "${stores[@]}"; do
       echo "dataset = $dataset (configs/datasets/$dataset.ini): $WORK/candidates/$dataset.h5," \
         "sha256 $(sha256sum "$WORK/candidates/$dataset.h5" | cut -d' ' -f1)"
     done
-    echo "mined in = train_rooms (configs/datasets/train_rooms.ini), $MINING_ROUNDS round(s)"
-    echo "validated on = val_rooms (configs/datasets/val_rooms.ini): never trained on or mined"
+    if [[ $MODELS_RECIPE == rooms ]]; then
+      echo "recipe = rooms: mined in train_rooms (configs/datasets/train_rooms.ini), $rounds round(s);" \
+        "validated on val_rooms (configs/datasets/val_rooms.ini), never trained on or mined;" \
+        "${recipe_sets[*]}"
+    fi
     echo "options = configs/models.ini, sha256 $(sha256sum configs/models.ini | cut -d' ' -f1);" \
       "[descriptor] and the rest: configs/default.ini's defaults"
     grep -v '^#' configs/models.ini | grep . | sed 's/^/  /'
-    for ((round = 0; round <= MINING_ROUNDS; round++)); do
-      for views in cpc single; do
-        echo "round $round, descriptor.views = $views:"
-        [[ $round -eq 0 ]] || sed -n 's/^mined: /  mined in train_rooms: /p' "$staging/$views.mined$round.txt"
-        sed -n 's/^validation: /  val_rooms: /p' "$staging/$views.round$round.validation.txt"
+    if [[ $MODELS_RECIPE == rooms ]]; then
+      for ((round = 0; round <= rounds; round++)); do
+        for views in cpc single; do
+          echo "round $round, descriptor.views = $views:"
+          [[ $round -eq 0 ]] || sed -n 's/^mined: /  mined in train_rooms: /p' "$staging/$views.mined$round.txt"
+          sed -n 's/^validation: /  val_rooms: /p' "$staging/$views.round$round.validation.txt"
+        done
       done
-    done
+    fi
     for entry in "${models[@]}"; do
       read -r model views kernel <<<"$entry"
       stem=$staging/${model//\//_}
@@ -366,7 +395,7 @@ schedule() {
   else
     echo "all: readme"
     echo "readme: models ${EXPERIMENTS[*]} ${SWEEPS[*]}"
-    echo "models: dataset-train dataset-train_rooms dataset-val_rooms"
+    echo "models: dataset-train${ROOMS[*]/#/ dataset-}"
     echo "experiment-table1: $PAPER_DATA"
     for step in experiment-fig11 experiment-orientation experiment-fig10 experiment-fig9; do
       echo "$step: $PAPER_DATA | experiment-table1"
@@ -376,8 +405,8 @@ schedule() {
   fi
   for step in readme models ${DATASETS[*]/#/dataset-} "${EXPERIMENTS[@]}" "${SWEEPS[@]}"; do
     [[ $MODELS_ONLY -eq 0 || $step == models ]] || continue
-    printf '%s:\n\t@%q --build %q --jobs %q --work %q --models %q --results %q --step %s 2>&1 | sed -u "s/^/[%s] /"\n' \
-      "$step" "$0" "$BUILD" "$JOBS" "$WORK" "$MODELS" "$RESULTS" "$step" "$step"
+    printf '%s:\n\t@%q --build %q --jobs %q --work %q --models %q --models-recipe %q --results %q --step %s 2>&1 | sed -u "s/^/[%s] /"\n' \
+      "$step" "$0" "$BUILD" "$JOBS" "$WORK" "$MODELS" "$MODELS_RECIPE" "$RESULTS" "$step" "$step"
   done
 }
 if [[ $DRY_RUN -eq 1 ]]; then schedule; exit 0; fi

@@ -2,8 +2,7 @@
 # Submits the whole `make reproduce` pipeline to Slurm: the datasets as job arrays, then every other
 # step of scripts/reproduce.sh's graph as one job, chained with --dependency=afterok as the graph says
 # (`scripts/reproduce.sh --dry-run` prints it; this script reads it from there):
-#   for each dataset (the graph's dataset-D steps: train test_hard test_easy scenes crowd test_single
-#   train_rooms val_rooms;
+#   for each dataset (the graph's dataset-D steps: train test_hard test_easy scenes crowd test_single;
 #   the recordings detected whole get no reconstruct and merge, and the rigs of single cameras no
 #   calibrate):
 #     simulate.sbatch    --array=0-(N-1)%K   sessions of configs/datasets/<dataset>.ini -> recordings/<dataset>

@@ -125,13 +125,11 @@ TEST(SubmitReproduce, EveryStepOfTheGraphIsOneJobAfterWhatItReads) {
     EXPECT_TRUE(after[sweep].empty()) << sweep;  // a study reads no dataset of the graph
   }
   for (const char* step : {"dataset-train", "dataset-test_hard", "dataset-test_easy", "dataset-scenes",
-                           "dataset-crowd", "dataset-test_single", "dataset-train_rooms",
-                           "dataset-val_rooms", "models", "experiment-table1", "experiment-fig9", "experiment-fig10",
+                           "dataset-crowd", "dataset-test_single", "models", "experiment-table1", "experiment-fig9", "experiment-fig10",
                            "experiment-fig11", "experiment-orientation", "experiment-table2",
                            "experiment-detection", "readme"})
     ASSERT_TRUE(job.count(step)) << step << "\n" << output;
-  EXPECT_EQ(after["models"], (std::set<std::string>{job["dataset-train"], job["dataset-train_rooms"],
-                                                     job["dataset-val_rooms"]}));
+  EXPECT_EQ(after["models"], std::set<std::string>{job["dataset-train"]});
   EXPECT_EQ(after["experiment-fig9"], (std::set<std::string>{job["dataset-train"], job["dataset-test_hard"],
                                                              job["dataset-test_easy"], job["experiment-table1"]}));
   EXPECT_EQ(after["experiment-detection"],
