@@ -317,3 +317,6 @@ foreach(bench_source ${bench_sources})
   target_link_libraries(${bench_name} PRIVATE ${bench_libs} benchmark::benchmark
                         cylhon_deps_pcl cylhon_deps_hdf5 embree ${OpenCV_LIBS})
 endforeach()
+
+# ---- the Python module (python/: pybind11, Debian's /usr/bin/python3; docs/python.md) ----
+add_subdirectory(python)

@@ -14,6 +14,8 @@ PACKAGES=(
   # tools used by tests and scripts: svm-predict (model check), h5py (a real HDF5 client),
   # matplotlib (ROC plots), unzip + dpkg (asset fetching), gzip, xz (the shipped models)
   libsvm-tools python3 python3-h5py python3-matplotlib python3-numpy unzip gzip xz-utils
+  # the Python module (python/)
+  pybind11-dev python3-dev
   # the cluster test (a one-node Slurm on localhost)
   slurm-wlm munge
   # libFuzzer targets (scripts/fuzz.sh)
