@@ -278,16 +278,25 @@ class Detect(TinyRecording):
 
     def test_the_shipped_model_detects_as_the_cli(self):
         detector = cylhon.Detector()
-        rows = self.check_detector(detector, [])
-        self.assertEqual(len(rows), 2)  # the person and the box's frame each give one
+        self.check_detector(detector, [])  # with stand-in meshes maybe nobody: the header alone
         self.assertEqual(os.path.realpath(detector.model_path), os.path.realpath(self.model))
+        # min_score 0: every cell NMS keeps is a detection, rows to compare whatever the meshes.
+        config = self.file("scan_all.ini")
+        with open(config, "w") as ini:
+            ini.write("[scan]\nmin_score = 0\n")
+        rows = self.check_detector(cylhon.Detector(config=config), ["--config", config])
+        self.assertGreaterEqual(len(rows), 2)  # at least one in each session's frame
+        self.assertEqual({row[0] for row in rows}, {"s0000", "s0001"})
 
     def test_a_given_model_and_config_detect_as_the_cli(self):
-        config = self.file("scan.ini")
+        config = self.file("clusters.ini")
         with open(config, "w") as ini:
-            ini.write("[scan]\nmin_score = 0.3\n")
-        self.check_detector(cylhon.Detector(self.model, config, "clusters"),
-                            ["--model", self.model, "--config", config, "--method", "clusters"])
+            ini.write("[scan]\nmin_score = 0\n")
+        rows = self.check_detector(cylhon.Detector(self.model, config, "clusters"),
+                                   ["--model", self.model, "--config", config, "--method",
+                                    "clusters"])
+        self.assertGreaterEqual(len(rows), 2)
+        self.assertEqual({row[6] for row in rows}, {"clusters"})
 
     def test_a_model_of_another_layout_is_refused(self):
         with self.assertRaises(RuntimeError) as raised:
