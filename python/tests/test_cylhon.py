@@ -3,8 +3,9 @@
 The CLI (CYLHON_BINARY) simulates, reconstructs, describes, evaluates and detects; the bindings read
 the same stores, describe the same candidates and detect on the same recording. Descriptor rows are
 compared byte for byte, detections row for row (and detections.csv's text whole), the stores with
-h5py's reading of them. Run by ctest (label python) with PYTHONPATH=build/python and
-/usr/bin/python3; seconds.
+h5py's reading of them, the depth frames with the simulator's PCD files. Run by ctest (label
+python) with PYTHONPATH=build/python and /usr/bin/python3; about 100 s (each ONI file read from
+Python waits 2 s: docs/python.md).
 """
 
 import os
@@ -31,7 +32,7 @@ def run_cli(*args):
 
 
 def asset_settings():
-    """--set dataset.generated_assets=true without the asset cache (as scripts/readme_commands.sh)."""
+    """--set dataset.generated_assets=true without the asset cache (scripts/readme_commands.sh)."""
     assets = os.environ.get("CYLHON_ASSET_CACHE", os.path.join(SOURCE, "cache", "assets"))
     if os.path.isfile(os.path.join(assets, ".fetch_assets.done")):
         return []
@@ -45,8 +46,9 @@ class TinyRecording(unittest.TestCase):
         cls.recording = cls.file("recording")
         run_cli("simulate", "--config", os.path.join(SOURCE, "configs/datasets/tiny.ini"),
                 "--set", "dataset.human_captures=1", "--set", "dataset.object_captures=1",
-                "--set", "dataset.frames_per_session=1", "--set", "calibration_target.enabled=false",
-                *asset_settings(), "--out", cls.recording)
+                "--set", "dataset.frames_per_session=1",
+                "--set", "calibration_target.enabled=false", *asset_settings(),
+                "--out", cls.recording)
         cls.candidates = cls.file("candidates.h5")
         run_cli("reconstruct", "--recording", cls.recording, "--out", cls.candidates)
         cls.descriptors = cls.file("descriptors.h5")
