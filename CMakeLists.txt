@@ -319,4 +319,8 @@ foreach(bench_source ${bench_sources})
 endforeach()
 
 # ---- the Python module (python/: pybind11, Debian's /usr/bin/python3; docs/python.md) ----
-add_subdirectory(python)
+# Not in a sanitizer build: an instrumented module cannot load into an uninstrumented interpreter
+# (the sanitizer runtime must be the first library a process loads).
+if(NOT CYLHON_SANITIZE)
+  add_subdirectory(python)
+endif()

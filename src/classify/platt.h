@@ -23,6 +23,7 @@ struct PlattSigmoid {
 /// humans, 1/(N₋ + 2) for objects), by Newton's method with a backtracking line search (Lin, Lin &
 /// Weng 2007, "A note on Platt's probabilistic outputs for support vector machines"). Throws
 /// cylhon::Error when the values are empty, not all finite, or hold one class only.
-PlattSigmoid FitPlattSigmoid(const std::vector<double>& decisions, const std::vector<int>& is_human);
+PlattSigmoid FitPlattSigmoid(const std::vector<double>& decisions,
+                             const std::vector<int>& is_human);
 
 }  // namespace cylhon

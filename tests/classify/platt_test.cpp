@@ -48,7 +48,8 @@ TEST(PlattSigmoid, SeparatedClassesGiveASteepButFiniteSigmoid) {
   EXPECT_GT(fit.Probability(1.0), 0.95);
   EXPECT_LT(fit.Probability(-1.0), 0.05);
   // Monotone: a larger decision value is never a smaller probability.
-  for (double f = -3.0; f < 3.0; f += 0.25) EXPECT_LE(fit.Probability(f), fit.Probability(f + 0.25));
+  for (double f = -3.0; f < 3.0; f += 0.25)
+    EXPECT_LE(fit.Probability(f), fit.Probability(f + 0.25));
 }
 
 TEST(PlattSigmoid, OneClassOrANonFiniteValueIsAnError) {

@@ -1,7 +1,7 @@
-// scripts/reproduce.sh --dry-run: the step graph `make reproduce` runs, for each recipe of the shipped
-// detectors. The default recipe trains them on train alone; --models-recipe rooms adds the furnished
-// rooms it trains on, mines and measures on (train_rooms, val_rooms) before the models step, and
-// every step of that graph runs with the same recipe.
+// scripts/reproduce.sh --dry-run: the step graph `make reproduce` runs, for each recipe of the
+// shipped detectors. The default recipe trains them on train alone; --models-recipe rooms adds the
+// furnished rooms it trains on, mines and measures on (train_rooms, val_rooms) before the models
+// step, and every step of that graph runs with the same recipe.
 #include <gtest/gtest.h>
 
 #include <iterator>
@@ -44,7 +44,8 @@ TEST(ReproduceGraph, TheRoomsRecipeAddsItsRoomsBeforeTheModelsAndRunsEveryStepWi
   ASSERT_EQ(status, 0) << graph;
   std::istringstream models(Prerequisites(graph, "models"));
   std::set<std::string> needs{std::istream_iterator<std::string>(models), {}};
-  EXPECT_EQ(needs, (std::set<std::string>{"dataset-train", "dataset-train_rooms", "dataset-val_rooms"}));
+  EXPECT_EQ(needs,
+            (std::set<std::string>{"dataset-train", "dataset-train_rooms", "dataset-val_rooms"}));
   // Every step's command (a recipe line of the makefile) is reproduce.sh with the same recipe.
   std::istringstream lines(graph);
   int commands = 0;
