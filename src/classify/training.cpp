@@ -10,8 +10,8 @@
 
 #include "classify/platt.h"
 #include "classify/subject_folds.h"
-#include "core/parallel.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/rng.h"
 
 namespace cylhon {
@@ -57,10 +57,24 @@ double DecisionF1(const std::vector<double>& values, const std::vector<int>& is_
   return denominator == 0.0 ? 0.0 : 2.0 * true_positives / denominator;
 }
 
+// Each row's subject (its group for SubjectGroupedFolds) and class (1 human, 0 object).
+void SubjectsAndClasses(const DescriptorSet& set, const std::vector<size_t>& rows,
+                        std::vector<std::string>* groups, std::vector<int>* is_human) {
+  for (size_t row : rows) {
+    groups->push_back(set.subject[row]);
+    is_human->push_back(set.label[row] == 1 ? 1 : 0);
+  }
+}
+
+// The number of folds a SubjectGroupedFolds result uses.
+int FoldCount(const std::vector<int>& fold_of) {
+  return *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+}
+
 // Throws naming `key` when leaving out some fold leaves one class only to train on.
 void CheckEachFoldLeavesBothClasses(const std::vector<int>& fold_of,
                                     const std::vector<int>& is_human, const std::string& key) {
-  const int folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+  const int folds = FoldCount(fold_of);
   for (int fold = 0; fold < folds; ++fold) {
     int humans_outside = 0, objects_outside = 0;
     for (size_t i = 0; i < fold_of.size(); ++i) {
@@ -74,12 +88,12 @@ void CheckEachFoldLeavesBothClasses(const std::vector<int>& fold_of,
 }
 
 // The decision value of every rows[i] from the model trained on the other folds (fold_of[i] is its
-// fold), each fold's model trained with `params` (no probability model), folds one after another.
+// fold), each fold's model trained with `params` (no probability model), `threads` folds at once.
 std::vector<double> HeldOutDecisionValues(const DescriptorSet& set, const std::vector<size_t>& rows,
                                           const std::vector<int>& fold_of,
                                           const SvmTrainParams& params, uint64_t seed,
                                           int threads = 1) {
-  const int folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+  const int folds = FoldCount(fold_of);
   std::vector<double> values(rows.size(), 0.0);
   auto run_fold = [&](int fold) {
     std::vector<size_t> train_rows, test_items;
@@ -131,17 +145,14 @@ GridSearchResult GridSearch(const DescriptorSet& set, const std::vector<size_t>&
                             const SvmOptions& options, uint64_t seed, int threads) {
   std::vector<std::string> groups;
   std::vector<int> is_human;
-  for (size_t row : rows) {
-    groups.push_back(set.subject[row]);
-    is_human.push_back(set.label[row] == 1 ? 1 : 0);
-  }
+  SubjectsAndClasses(set, rows, &groups, &is_human);
   const int subjects = CountGroups(groups);
   if (subjects < 2) {
     throw Error("[svm] grid_search: the training data holds " + std::to_string(subjects) +
                 " subject(s) (expected at least 2 for subject-grouped cross-validation)");
   }
   const std::vector<int> fold_of = SubjectGroupedFolds(groups, is_human, options.folds, seed);
-  const int folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+  const int folds = FoldCount(fold_of);
   CheckEachFoldLeavesBothClasses(fold_of, is_human, "[svm] folds");
 
   GridSearchResult result;
@@ -225,11 +236,10 @@ SvmModel TrainClassifier(const DescriptorSet& set, const SvmOptions& options, ui
   const std::vector<size_t> rows = TrainingRows(set);
   TrainSummary local;
   for (size_t row : rows) (set.label[row] == 1 ? local.human_rows : local.object_rows)++;
-  {
-    std::vector<std::string> groups;
-    for (size_t row : rows) groups.push_back(set.subject[row]);
-    local.subjects = CountGroups(groups);
-  }
+  std::vector<std::string> groups;
+  std::vector<int> is_human;
+  SubjectsAndClasses(set, rows, &groups, &is_human);
+  local.subjects = CountGroups(groups);
   if (local.human_rows == 0 || local.object_rows == 0) {
     throw Error(
         "descriptors: " + std::to_string(local.human_rows) + " human true-front rows and " +
@@ -246,29 +256,25 @@ SvmModel TrainClassifier(const DescriptorSet& set, const SvmOptions& options, ui
   }
   local.c = params.c;
   local.gamma = params.gamma > 0.0 ? params.gamma : 1.0 / std::max(1, set.dimension);
+  // Platt's sigmoid on held-out decision values: each row scored by a model that never saw its
+  // subject (the final model's C and γ, fewer rows). The folds are checked before any training.
   const bool own_platt = options.probability && options.probability_folds >= 2;
-  if (own_platt) params.probability = false;
-  SvmModel model = SvmModel::Train(set, rows, params, seed);
+  std::vector<int> platt_fold_of;
   if (own_platt) {
-    // Platt's sigmoid on held-out decision values: each row scored by a model that never saw its
-    // subject (the final model's C and γ, fewer rows).
-    std::vector<std::string> groups;
-    std::vector<int> is_human;
-    for (size_t row : rows) {
-      groups.push_back(set.subject[row]);
-      is_human.push_back(set.label[row] == 1 ? 1 : 0);
-    }
     if (local.subjects < 2) {
       throw Error("[svm] probability_folds: the training data holds " +
                   std::to_string(local.subjects) +
                   " subject(s) (expected at least 2 for subject-grouped folds)");
     }
-    const std::vector<int> fold_of =
-        SubjectGroupedFolds(groups, is_human, options.probability_folds, seed);
-    CheckEachFoldLeavesBothClasses(fold_of, is_human, "[svm] probability_folds");
-    local.probability_folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
-    local.platt = FitPlattSigmoid(HeldOutDecisionValues(set, rows, fold_of, params, seed, threads),
-                                  is_human);
+    platt_fold_of = SubjectGroupedFolds(groups, is_human, options.probability_folds, seed);
+    CheckEachFoldLeavesBothClasses(platt_fold_of, is_human, "[svm] probability_folds");
+    params.probability = false;
+  }
+  SvmModel model = SvmModel::Train(set, rows, params, seed);
+  if (own_platt) {
+    local.probability_folds = FoldCount(platt_fold_of);
+    local.platt = FitPlattSigmoid(
+        HeldOutDecisionValues(set, rows, platt_fold_of, params, seed, threads), is_human);
     model.SetProbabilityModel(local.platt);
   }
   if (summary != nullptr) *summary = local;
