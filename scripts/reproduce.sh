@@ -263,20 +263,20 @@ ship_models() {
     done
     [[ ${#pids[@]} -eq 0 ]] || wait_all "models: validate" "${pids[@]}"
   done
+  # The last round's models are the shipped ones; each model's report (train's stdout) is
+  # STEM.svm.txt, as train_views writes it.
+  local -A model_of=([cpc]=cpc [single]=spc)
   for views in cpc single; do
-    model=$([[ $views == cpc ]] && echo cpc || echo spc)
-    mv "$staging/$views.round$rounds.svm" "$staging/$model.svm"
-    mv "$staging/$views.round$rounds.svm.descriptors" "$staging/$model.svm.descriptors"
-    mv "$staging/$views.round$rounds.svm.txt" "$staging/$model.train.txt"
+    for file in svm svm.descriptors svm.txt; do
+      mv "$staging/$views.round$rounds.$file" "$staging/${model_of[$views]}.$file"
+    done
   done
   pids=()
   for views in cpc single; do
-    model=$([[ $views == cpc ]] && echo cpc || echo spc)
-    log "models: train first_pass/$model (linear, descriptor.views = $views)"
-    train_views "$views" linear "$staging/first_pass_$model.svm"
+    log "models: train first_pass/${model_of[$views]} (linear, descriptor.views = $views)"
+    train_views "$views" linear "$staging/first_pass_${model_of[$views]}.svm"
   done
   [[ ${#pids[@]} -eq 0 ]] || wait_all "models: train" "${pids[@]}"
-  for model in cpc spc; do mv "$staging/first_pass_$model.svm.txt" "$staging/first_pass_$model.train.txt"; done
   # Single-threaded xz (its multi-threaded blocks are other bytes), the four side by side with JOBS > 1.
   pids=()
   for entry in "${models[@]}"; do
@@ -327,7 +327,7 @@ ship_models() {
       stem=$staging/${model//\//_}
       echo "$model.svm.xz = svm.kernel = $kernel, descriptor.views = $views," \
         "$(stat -c %s "$stem.svm") bytes, $(stat -c %s "$stem.svm.xz") compressed"
-      sed 's/^/  /' "$stem.train.txt"
+      sed 's/^/  /' "$stem.svm.txt"
     done
   } >"$staging/PROVENANCE"
   rm -f "$MODELS/PROVENANCE"

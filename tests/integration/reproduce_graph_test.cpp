@@ -4,12 +4,16 @@
 // step, and every step of that graph runs with the same recipe.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include "sim/assets.h"
+#include "support/cylhon_command.h"
 #include "support/temp_dir.h"
 
 namespace cylhon {
@@ -63,6 +67,58 @@ TEST(ReproduceGraph, AnUnknownRecipeIsRefusedNamingTheOption) {
   EXPECT_NE(status, 0);
   EXPECT_NE(output.find("--models-recipe everything"), std::string::npos) << output;
   EXPECT_EQ(output.find("models:"), std::string::npos) << output;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream file(path);
+  return std::string(std::istreambuf_iterator<char>(file), {});
+}
+
+TEST(ReproduceModels, EachRecipeWritesTheFourModelsAndItsProvenance) {
+  namespace fs = std::filesystem;
+  testing::TempDir dir("reproduce_models");
+  const std::string work = dir.File("work");
+  fs::create_directories(work + "/recordings");
+  fs::create_directories(work + "/candidates");
+  const std::string assets = std::string(" --set dataset.generated_assets=") +
+                             (fs::exists(DefaultAssetCache()) ? "false" : "true");
+  testing::Cylhon("simulate --quiet --config " + std::string(CYLHON_SOURCE_DIR) +
+                  "/configs/datasets/tiny.ini" + assets + " --out " + work + "/recordings/train");
+  testing::Cylhon("reconstruct --quiet --recording " + work + "/recordings/train --out " + work +
+                  "/candidates/train.h5");
+  for (const char* rooms : {"train_rooms", "val_rooms"})
+    fs::create_directory_symlink(work + "/recordings/train", work + "/recordings/" + rooms);
+  fs::create_symlink(work + "/candidates/train.h5", work + "/candidates/train_rooms.h5");
+  const std::string build = fs::path(CYLHON_BINARY).parent_path().string();
+  for (const std::string recipe : {"train", "rooms"}) {
+    const std::string models = dir.File("models_" + recipe);
+    fs::create_directories(models);
+    std::string output;
+    ASSERT_EQ(
+        testing::RunCommand(std::string(CYLHON_SOURCE_DIR) + "/scripts/reproduce.sh --jobs 2" +
+                                " --build " + build + " --work " + work +
+                                " --models-only --models-recipe " + recipe + " --models " + models,
+                            &output),
+        0)
+        << output;
+    for (const char* file : {"cpc.svm.xz", "spc.svm.xz", "first_pass/cpc.svm.xz",
+                             "first_pass/spc.svm.xz", "cpc.svm.descriptors", "PROVENANCE"})
+      EXPECT_TRUE(fs::exists(models + "/" + file)) << recipe << ": " << file;
+    const std::string provenance = ReadText(models + "/PROVENANCE");
+    // Each model's section holds train's report.
+    EXPECT_NE(provenance.find("first_pass/spc.svm.xz = svm.kernel = linear"), std::string::npos)
+        << provenance;
+    EXPECT_NE(provenance.find("  training rows: "), std::string::npos) << provenance;
+    const bool rooms = recipe == "rooms";
+    EXPECT_EQ(provenance.find("round 1, descriptor.views = single:") != std::string::npos, rooms)
+        << provenance;
+    EXPECT_EQ(provenance.find("  mined in train_rooms: ") != std::string::npos, rooms)
+        << provenance;
+    EXPECT_EQ(provenance.find("  val_rooms: ") != std::string::npos, rooms) << provenance;
+    EXPECT_EQ(provenance.find("Platt's sigmoid on 2 subject-grouped folds") != std::string::npos,
+              rooms)
+        << provenance;
+  }
 }
 
 }  // namespace
